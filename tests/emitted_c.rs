@@ -489,11 +489,46 @@ fn emitted_c_joint_and_cartesian_entry_points_in_float_stay_within_1e_4() {
 
 #[test]
 fn emitted_c_gives_every_reference_vector_in_every_input_form() {
-    reference_vectors_in_every_form(&build_harness(&dir("vectors"), Float::F64, &[]));
+    reference_vectors_in_every_form(&build_harness(&dir("vectors"), Float::F64, &[]), 1e-9);
 }
 
-/// Every reference vector through the harness `exe` in all three forms.
-fn reference_vectors_in_every_form(exe: &Path) {
+/// The float build's guards see what the double build's see: every
+/// unreachable reference pose is unreachable (3), not singular, in every
+/// form, though float's singular thresholds are wider. So is every random
+/// joint pose that the double build calls unreachable, among them the ones
+/// whose elbows are nearly collinear (`gram_z` below float's singular
+/// threshold: these were called singular while `gram_z` was tested first).
+#[test]
+fn the_float_build_calls_every_unreachable_pose_unreachable() {
+    let float = build_harness(&dir("vectors-float"), Float::F32, &[]);
+    reference_vectors_in_every_form(&float, 1e-4);
+    let double = build_harness(&dir("joint-statuses"), Float::F64, &[]);
+    let p = Params::d3_1200();
+    let mut rng = SplitMix64::new(32);
+    let zero = [0.0; 3];
+    // Angles from -1.5 to 3.3 rad: every arm folded up or down, so that
+    // some 8% of the poses are out of reach.
+    let lines: Vec<FormLine> = (0..3000)
+        .map(|k| {
+            let th = [0; 3].map(|_| rng.uniform(-1.5, 3.3));
+            (k % 3, 1, None, MixedState { x: zero, xd: zero, xdd: zero, th, thd: zero, thdd: zero })
+        })
+        .collect();
+    let (_, want) = run_forms(&double, &p, &lines);
+    let (_, got) = run_forms(&float, &p, &lines);
+    let mut unreachable = 0;
+    for (((model, _, _, s), w), g) in lines.iter().zip(&want).zip(&got) {
+        if w.0 == 3 {
+            unreachable += 1;
+            assert_eq!(g.0, 3, "model {model}: the float build calls the unreachable pose {:?} {}", s.th, g.0);
+        }
+    }
+    assert!(unreachable >= 200, "only {unreachable} of the poses are out of reach");
+}
+
+/// Every reference vector through the harness `exe` in all three forms:
+/// the torques within a relative `tol`, the unreachable poses refused as such.
+fn reference_vectors_in_every_form(exe: &Path, tol: f64) {
     let vectors = common::vectors::load();
     let zero = [0.0; 3];
     let mut checked = 0;
@@ -548,7 +583,7 @@ fn reference_vectors_in_every_form(exe: &Path) {
             match w {
                 Ok(t) => {
                     assert_eq!(*status, 0, "model {m} form {form}");
-                    common::assert_close(tau, t, 1e-9, 1e-9, &format!("reference vector, model {m} form {form}"));
+                    common::assert_close(tau, t, tol, tol, &format!("reference vector, model {m} form {form}"));
                 }
                 Err(code) => assert_eq!(status, code, "unreachable reference pose, model {m} form {form}"),
             }
@@ -787,5 +822,5 @@ fn emitted_c_with_polynomial_trigonometry_agrees_with_the_rust() {
     let worst = compare_with_rust(&exe, 1e-12);
     println!("C polynomial trigonometry vs Rust (libm): worst relative difference {worst:e}");
     compare_forms_with_runtime(&exe, 1e-12);
-    reference_vectors_in_every_form(&exe);
+    reference_vectors_in_every_form(&exe, 1e-9);
 }

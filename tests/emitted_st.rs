@@ -13,7 +13,7 @@ use delta_codegen::models::Model;
 use delta_codegen::Builder;
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
-use delta_runtime::{ForwardDynamics, InverseDynamics, MixedState, Params, Regressor};
+use delta_runtime::{Error, ForwardDynamics, InverseDynamics, JointState, MixedState, Params, Regressor};
 
 trait Generated: InverseDynamics<f64> + ForwardDynamics<f64> + Regressor<f64> {}
 impl<T: InverseDynamics<f64> + ForwardDynamics<f64> + Regressor<f64>> Generated for T {}
@@ -199,6 +199,36 @@ fn folded_and_real_builds_parse_and_agree() {
             }
         }
     }
+}
+
+/// The REAL build's guards, in f32 arithmetic, see what the double build's
+/// see: every random joint pose that the generated Rust in f64 calls
+/// unreachable is unreachable (3) here too, not singular, though float's
+/// singular thresholds are wider (as in tests/emitted_c.rs for the C).
+#[test]
+fn the_real_build_calls_every_unreachable_joint_pose_unreachable() {
+    let files = Builder::all().float(delta_codegen::emit::Float::F32).st_files().unwrap().1;
+    let files: Vec<(String, String)> = files.into_iter().map(|f| (f.path, f.text)).collect();
+    let p = Params::d3_1200();
+    let mut rng = SplitMix64::new(32);
+    let zero = [0.0; 3];
+    let mut unreachable = 0;
+    for model in Model::ALL {
+        let prog = program(&files, model);
+        let (_, k) = prepare(&prog, model, &p);
+        let r = rust(model, &p);
+        for _ in 0..400 {
+            // Angles from -1.5 to 3.3 rad: some 8% of the poses are out of reach.
+            let th = [0; 3].map(|_| rng.uniform(-1.5, 3.3));
+            let want = r.tau_joint(&JointState { th, thd: zero, thdd: zero });
+            if matches!(want, Err(Error::Unreachable { .. })) {
+                unreachable += 1;
+                let got = call(&prog, model, &k, "tau_joint", &[th, zero, zero], 3, 3).0;
+                assert_eq!(got, 3, "{model}: the REAL build calls the unreachable pose {th:?} {got}");
+            }
+        }
+    }
+    assert!(unreachable >= 50, "only {unreachable} of the poses are out of reach");
 }
 
 #[test]

@@ -469,12 +469,15 @@ fn form_checks(form: Form) -> (Vec<Output>, Vec<Guard>) {
             }
         }
         Form::Joint => {
-            outputs.push(out("gram_z", Check));
+            // The discriminant first: it needs no division, and a pose out of
+            // reach whose elbows are nearly collinear has a tiny gram_z (a
+            // float build would call it singular).
             outputs.push(out("fk_disc", Check));
+            outputs.push(out("gram_z", Check));
             outputs.push(out("reach_8", Scale));
             let tol = Some((Factor::Singular, "reach_8"));
-            guards.push(guard("gram_z", Test::AbsAbove, tol, Status::Singular, None));
             guards.push(guard("fk_disc", Test::AtLeast, None, Status::Unreachable, None));
+            guards.push(guard("gram_z", Test::AbsAbove, tol, Status::Singular, None));
         }
     }
     outputs.push(out("det_phi_x", Check));
@@ -840,7 +843,7 @@ mod tests {
         let guards: Vec<&str> = s.guards.iter().map(|g| g.output.as_str()).collect();
         assert_eq!(
             guards,
-            ["gram_z", "fk_disc", "det_phi_x", "passive1", "passive2", "passive3", "tau1", "tau2", "tau3"]
+            ["fk_disc", "gram_z", "det_phi_x", "passive1", "passive2", "passive3", "tau1", "tau2", "tau3"]
         );
         let g = &s.guards[3];
         assert_eq!((g.test, g.status), (Test::Above, Status::Singular));
@@ -867,7 +870,7 @@ mod tests {
         assert!(pd.iter().all(|g| g.status == Status::Singular));
         // The joint checks come before the pivots, the finite results last.
         let names: Vec<&str> = f.guards.iter().map(|g| g.output.as_str()).collect();
-        assert_eq!(names, ["gram_z", "fk_disc", "det_phi_x", "pd1", "pd2", "pd3", "acc1", "acc2", "acc3"]);
+        assert_eq!(names, ["fk_disc", "gram_z", "det_phi_x", "pd1", "pd2", "pd3", "acc1", "acc2", "acc3"]);
         let m = Signature::mass();
         assert_eq!(m.outputs_of(OutputKind::Primary).count(), 9);
         assert_eq!(m.state_groups().len(), 0);

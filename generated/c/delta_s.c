@@ -63,30 +63,31 @@ int delta_s_prepare(const delta_params *p, delta_s_coeffs *k)
             k->c[19] = q7;
             k->c[20] = q3;
             k->c[21] = (q2 * 1.5);
-            k->c[22] = (((((((q8 * q8) * q8) * q8) * q8) * q8) * q8) * q8);
-            k->c[23] = (-p_l1);
-            k->c[24] = q9;
-            k->c[25] = (1.0 / q10);
-            k->c[26] = (q2 * 1.7320508075688772);
-            k->c[27] = ((q9 + (q2 * q2)) - q6);
-            k->c[28] = (p_l2 * q7);
-            k->c[29] = (p_l1 * p_l2);
-            k->c[30] = ((p_i2 + (p_i1 + (p_l1 * (p_l1 * (p_m2 + (p_m1 + q4)))))) + (p_kr * (p_kr * p_i3)));
-            k->c[31] = p_g;
-            k->c[32] = q0;
-            k->c[33] = (0.5 * q5);
-            k->c[34] = q1;
-            k->c[35] = (q9 * 0.3333333333333333);
-            k->c[36] = (0.5 * (p_l1 * p_g));
-            k->c[37] = (0.5 * q9);
-            k->c[38] = (p_l1 * q3);
+            k->c[22] = (q6 * 4.0);
+            k->c[23] = (((((((q8 * q8) * q8) * q8) * q8) * q8) * q8) * q8);
+            k->c[24] = (-p_l1);
+            k->c[25] = q9;
+            k->c[26] = (1.0 / q10);
+            k->c[27] = (q2 * 1.7320508075688772);
+            k->c[28] = ((q9 + (q2 * q2)) - q6);
+            k->c[29] = (p_l2 * q7);
+            k->c[30] = (p_l1 * p_l2);
+            k->c[31] = ((p_i2 + (p_i1 + (p_l1 * (p_l1 * (p_m2 + (p_m1 + q4)))))) + (p_kr * (p_kr * p_i3)));
+            k->c[32] = p_g;
+            k->c[33] = q0;
+            k->c[34] = (0.5 * q5);
+            k->c[35] = q1;
+            k->c[36] = (q9 * 0.3333333333333333);
+            k->c[37] = (0.5 * (p_l1 * p_g));
+            k->c[38] = (0.5 * q9);
+            k->c[39] = (p_l1 * q3);
         }
-        k->c[39] = 1.4901161193847656e-8 * k->c[18];
-        k->c[40] = 2.220446049250313e-13 * k->c[19];
-        k->c[41] = 2.220446049250313e-13 * k->c[22];
-        k->c[42] = (-2.220446049250313e-13) * k->c[28];
-        k->c[43] = 2.220446049250313e-13 * k->c[29];
+        k->c[40] = 1.4901161193847656e-8 * k->c[18];
+        k->c[41] = 2.220446049250313e-13 * k->c[19];
+        k->c[42] = 2.220446049250313e-13 * k->c[23];
+        k->c[43] = (-2.220446049250313e-13) * k->c[29];
         k->c[44] = 2.220446049250313e-13 * k->c[30];
+        k->c[45] = 2.220446049250313e-13 * k->c[31];
     }
     return status;
 }
@@ -112,21 +113,21 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
         const delta_real t2 = (x[0] + (k->c[9] - (t1 * k->c[0])));
         const delta_real t15 = (x[2] + (t0 * k->c[0]));
         const delta_real f1 = ((((x[1] * x[1]) + (t2 * t2)) + (t15 * t15)) - k->c[18]);
-        if (!(fabs(f1) <= k->c[39])) {
+        if (!(fabs(f1) <= k->c[40])) {
             status = DELTA_EINCONSISTENT;
         } else {
             const delta_real t13 = (x[0] + (k->c[14] + (t4 * k->c[15])));
             const delta_real t5 = (x[1] + (k->c[12] - (t4 * k->c[13])));
             const delta_real t9 = (x[2] + (t3 * k->c[0]));
             const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k->c[18]);
-            if (!(fabs(f2) <= k->c[39])) {
+            if (!(fabs(f2) <= k->c[40])) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 const delta_real t12 = (x[0] + (k->c[14] + (t7 * k->c[15])));
                 const delta_real t10 = (x[1] + (k->c[11] + (t7 * k->c[13])));
                 const delta_real t8 = (x[2] + (t6 * k->c[0]));
                 const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
-                if (!(fabs(f3) <= k->c[39])) {
+                if (!(fabs(f3) <= k->c[40])) {
                     status = DELTA_EINCONSISTENT;
                 } else {
                     const delta_real t11 = ((t5 * t8) - (t9 * t10));
@@ -134,7 +135,7 @@ int delta_s_tau_mixed(const delta_s_coeffs *k,
                     const delta_real t16 = ((t13 * t10) - (t5 * t12));
                     const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
                     const delta_real det_phi_x = t17;
-                    if (!(fabs(det_phi_x) > k->c[40])) {
+                    if (!(fabs(det_phi_x) > k->c[41])) {
                         status = DELTA_ESINGULAR;
                     } else {
                         const delta_real t18 = (1.0 / t17);
@@ -183,21 +184,21 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
         const delta_real t2 = (x[0] + (k->c[9] - (t1 * k->c[0])));
         const delta_real t15 = (x[2] + (t0 * k->c[0]));
         const delta_real f1 = ((((x[1] * x[1]) + (t2 * t2)) + (t15 * t15)) - k->c[18]);
-        if (!(fabs(f1) <= k->c[39])) {
+        if (!(fabs(f1) <= k->c[40])) {
             status = DELTA_EINCONSISTENT;
         } else {
             const delta_real t13 = (x[0] + (k->c[14] + (t4 * k->c[15])));
             const delta_real t5 = (x[1] + (k->c[12] - (t4 * k->c[13])));
             const delta_real t9 = (x[2] + (t3 * k->c[0]));
             const delta_real f2 = ((((t13 * t13) + (t5 * t5)) + (t9 * t9)) - k->c[18]);
-            if (!(fabs(f2) <= k->c[39])) {
+            if (!(fabs(f2) <= k->c[40])) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 const delta_real t12 = (x[0] + (k->c[14] + (t7 * k->c[15])));
                 const delta_real t10 = (x[1] + (k->c[11] + (t7 * k->c[13])));
                 const delta_real t8 = (x[2] + (t6 * k->c[0]));
                 const delta_real f3 = ((((t12 * t12) + (t10 * t10)) + (t8 * t8)) - k->c[18]);
-                if (!(fabs(f3) <= k->c[39])) {
+                if (!(fabs(f3) <= k->c[40])) {
                     status = DELTA_EINCONSISTENT;
                 } else {
                     const delta_real t11 = ((t5 * t8) - (t9 * t10));
@@ -205,7 +206,7 @@ int delta_s_tau_mixed_ext(const delta_s_coeffs *k,
                     const delta_real t16 = ((t13 * t10) - (t5 * t12));
                     const delta_real t17 = (((t2 * t11) + (x[1] * t14)) + (t15 * t16));
                     const delta_real det_phi_x = t17;
-                    if (!(fabs(det_phi_x) > k->c[40])) {
+                    if (!(fabs(det_phi_x) > k->c[41])) {
                         status = DELTA_ESINGULAR;
                     } else {
                         const delta_real t18 = (1.0 / t17);
@@ -246,90 +247,94 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        delta_real t5;
-        delta_real t6;
-        delta_sincos(th[1], &t5, &t6);
+        delta_real t7;
+        delta_real t8;
+        delta_sincos(th[1], &t7, &t8);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t7 = (t6 * k->c[15]);
-        const delta_real t8 = (k->c[0] * t1);
-        const delta_real t9 = (k->c[21] - t8);
-        const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
-        const delta_real t11 = (t9 - (t3 * k->c[15]));
-        const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t24 = (t12 * t12);
-        const delta_real t17 = (k->c[0] * (t0 - t2));
-        const delta_real t15 = (k->c[0] * (t0 - t5));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t14 = (t9 - t7);
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real gram_z = (t24 * t25);
-        if (!(fabs(gram_z) > k->c[41])) {
-            status = DELTA_ESINGULAR;
+        const delta_real t9 = (t8 * k->c[15]);
+        const delta_real t5 = (k->c[0] * t1);
+        const delta_real t6 = (k->c[21] - t5);
+        const delta_real t11 = (k->c[11] + (t8 * k->c[13]));
+        const delta_real t14 = (t6 - (t3 * k->c[15]));
+        const delta_real t19 = ((t4 * (t9 - t6)) - (t11 * t14));
+        const delta_real t26 = (t19 * t19);
+        const delta_real t15 = (k->c[0] * (t0 - t2));
+        const delta_real t12 = (k->c[0] * (t0 - t7));
+        const delta_real t22 = ((t11 * t15) + (t4 * t12));
+        const delta_real t10 = (t6 - t9);
+        const delta_real t23 = ((t12 * t14) - (t10 * t15));
+        const delta_real t27 = (((t22 * t22) + (t23 * t23)) + t26);
+        const delta_real t13 = (((t10 * t10) + (t11 * t11)) + (t12 * t12));
+        const delta_real t16 = (((t14 * t14) + (t4 * t4)) + (t15 * t15));
+        const delta_real t17 = ((t4 * t13) + (t11 * t16));
+        const delta_real t24 = ((t10 * t16) - (t14 * t13));
+        const delta_real t18 = (-t17);
+        const delta_real t28 = ((t23 * t18) - (t22 * t24));
+        const delta_real t29 = ((t26 * ((t27 * k->c[22]) - ((t17 * t17) + (t24 * t24)))) - (t28 * t28));
+        const delta_real fk_disc = t29;
+        if (!(fk_disc >= 0.0)) {
+            status = DELTA_EUNREACHABLE;
         } else {
-            const delta_real t13 = (0.5 / t12);
-            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-            const delta_real t23 = ((t20 * t19) + (t21 * t22));
-            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
-            const delta_real fk_disc = t26;
-            if (!(fk_disc >= 0.0)) {
-                status = DELTA_EUNREACHABLE;
+            const delta_real gram_z = (t26 * t27);
+            if (!(fabs(gram_z) > k->c[42])) {
+                status = DELTA_ESINGULAR;
             } else {
-                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-                const delta_real det_phi_x = (-t27);
-                if (!(fabs(det_phi_x) > k->c[40])) {
+                const delta_real t20 = (0.5 / t19);
+                const delta_real t30 = sqrt(t29);
+                const delta_real t31 = (t20 * t30);
+                const delta_real det_phi_x = (-t31);
+                if (!(fabs(det_phi_x) > k->c[41])) {
                     status = DELTA_ESINGULAR;
                 } else {
-                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-                    const delta_real t29 = (t20 * t28);
-                    const delta_real t30 = (t19 - t29);
-                    const delta_real t31 = (t12 * t28);
-                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
-                    const delta_real t33 = (t27 * (1.0 / t26));
-                    const delta_real t34 = (k->c[0] * t33);
-                    const delta_real t35 = (t32 * t34);
-                    const delta_real t36 = (t22 - (t21 * t28));
-                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
-                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
-                    const delta_real t39 = ((t20 - t37) + t38);
-                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
-                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
-                    const delta_real t42 = ((t21 + t40) - t41);
-                    const delta_real t43 = (thd[0] * t35);
-                    const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-                    const delta_real t45 = (t31 + t15);
-                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
-                    const delta_real t47 = (t46 * t34);
-                    const delta_real t48 = (thd[1] * t47);
-                    const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-                    const delta_real t50 = (t31 + t17);
-                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
-                    const delta_real t52 = (t51 * t34);
-                    const delta_real t53 = (thd[2] * t52);
-                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-                    const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
-                    const delta_real t58 = ((t12 - t56) - t57);
-                    const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-                    const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-                    const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
-                    const delta_real t62 = (0.8660254037844386 * t54);
-                    const delta_real t63 = (0.5 * t55);
-                    const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-                    const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-                    const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
-                    const delta_real t67 = (k->c[16] * t66);
-                    const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-                    const delta_real t69 = (k->c[16] * t68);
-                    const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
-                    const delta_real t71 = (k->c[17] + (k->c[16] * t70));
-                    const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-                    const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t6 * k->c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-                    const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+                    const delta_real t21 = (t18 * t20);
+                    const delta_real t25 = (t24 * t20);
+                    const delta_real t32 = ((((t22 * t21) + (t23 * t25)) + t31) * (1.0 / t27));
+                    const delta_real t33 = (t22 * t32);
+                    const delta_real t34 = (t21 - t33);
+                    const delta_real t35 = (t19 * t32);
+                    const delta_real t36 = ((t0 * t34) - (t1 * t35));
+                    const delta_real t37 = ((t30 * (1.0 / t29)) * (t19 + t19));
+                    const delta_real t38 = (k->c[0] * t37);
+                    const delta_real t39 = (t36 * t38);
+                    const delta_real t40 = (t25 - (t23 * t32));
+                    const delta_real t41 = ((t15 * t40) - (t4 * t35));
+                    const delta_real t42 = ((t11 * t35) + (t12 * t40));
+                    const delta_real t43 = ((t22 - t41) + t42);
+                    const delta_real t44 = ((t14 * t35) + (t15 * t34));
+                    const delta_real t45 = ((t12 * t34) + (t10 * t35));
+                    const delta_real t46 = ((t23 + t44) - t45);
+                    const delta_real t47 = (thd[0] * t39);
+                    const delta_real t48 = ((0.8660254037844386 * (t40 - t11)) - (0.5 * (t34 - t10)));
+                    const delta_real t49 = (t35 + t12);
+                    const delta_real t50 = ((t7 * t48) - (t8 * t49));
+                    const delta_real t51 = (t50 * t38);
+                    const delta_real t52 = (thd[1] * t51);
+                    const delta_real t53 = (((-0.5) * (t34 - t14)) - (0.8660254037844386 * (t4 + t40)));
+                    const delta_real t54 = (t35 + t15);
+                    const delta_real t55 = ((t2 * t53) - (t3 * t54));
+                    const delta_real t56 = (t55 * t38);
+                    const delta_real t57 = (thd[2] * t56);
+                    const delta_real t58 = (((t46 * t47) - (t44 * t52)) + (t45 * t57));
+                    const delta_real t59 = (((t43 * t47) + (t41 * t52)) - (t42 * t57));
+                    const delta_real t60 = ((t4 * (t33 - t21)) - (t14 * t40));
+                    const delta_real t61 = ((t10 * t40) - (t11 * t34));
+                    const delta_real t62 = ((t19 - t60) - t61);
+                    const delta_real t63 = (((t62 * t47) + (t60 * t52)) + (t61 * t57));
+                    const delta_real t64 = (((t58 * t58) + (t59 * t59)) + (t63 * t63));
+                    const delta_real t65 = (t64 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t63) + (t0 * t59))) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t35))))) + (thdd[0] * t36))));
+                    const delta_real t66 = (0.8660254037844386 * t58);
+                    const delta_real t67 = (0.5 * t59);
+                    const delta_real t68 = (t64 + (k->c[0] * ((thd[1] * ((2.0 * ((t8 * t63) + (t7 * (t66 - t67)))) + (thd[1] * ((k->c[0] + (t8 * t48)) + (t7 * t49))))) + (thdd[1] * t50))));
+                    const delta_real t69 = (t64 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t63) - (t2 * (t67 + t66)))) + (thd[2] * ((k->c[0] + (t3 * t53)) + (t2 * t54))))) + (thdd[2] * t55))));
+                    const delta_real t70 = (t37 * (((t43 * t65) + (t41 * t68)) - (t42 * t69)));
+                    const delta_real t71 = (k->c[16] * t70);
+                    const delta_real t72 = (t37 * (((t46 * t65) - (t44 * t68)) + (t45 * t69)));
+                    const delta_real t73 = (k->c[16] * t72);
+                    const delta_real t74 = (t37 * (((t62 * t65) + (t60 * t68)) + (t61 * t69)));
+                    const delta_real t75 = (k->c[17] + (k->c[16] * t74));
+                    const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t39 * (((t43 * t71) + (t46 * t73)) + (t62 * t75)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t8 * k->c[8])) + (t51 * (((t41 * t71) - (t44 * t73)) + (t60 * t75)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t56 * (((t45 * t73) - (t42 * t71)) + (t61 * t75)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
                     if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
                         status = DELTA_EINVAL;
                     } else {
@@ -337,15 +342,15 @@ int delta_s_tau_joint(const delta_s_coeffs *k,
                         tau[1] = tau2;
                         tau[2] = tau3;
                         if (cart != NULL) {
-                            cart->x[0] = ((k->c[20] + t8) + t30);
-                            cart->x[1] = t36;
-                            cart->x[2] = ((k->c[23] * t0) - t31);
-                            cart->xd[0] = t55;
-                            cart->xd[1] = t54;
-                            cart->xd[2] = t59;
-                            cart->xdd[0] = t66;
-                            cart->xdd[1] = t68;
-                            cart->xdd[2] = t70;
+                            cart->x[0] = ((k->c[20] + t5) + t34);
+                            cart->x[1] = t40;
+                            cart->x[2] = ((k->c[24] * t0) - t35);
+                            cart->xd[0] = t59;
+                            cart->xd[1] = t58;
+                            cart->xd[2] = t63;
+                            cart->xdd[0] = t70;
+                            cart->xdd[1] = t72;
+                            cart->xdd[2] = t74;
                         }
                     }
                 }
@@ -370,90 +375,94 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        delta_real t5;
-        delta_real t6;
-        delta_sincos(th[1], &t5, &t6);
+        delta_real t7;
+        delta_real t8;
+        delta_sincos(th[1], &t7, &t8);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t7 = (t6 * k->c[15]);
-        const delta_real t8 = (k->c[0] * t1);
-        const delta_real t9 = (k->c[21] - t8);
-        const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
-        const delta_real t11 = (t9 - (t3 * k->c[15]));
-        const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t24 = (t12 * t12);
-        const delta_real t17 = (k->c[0] * (t0 - t2));
-        const delta_real t15 = (k->c[0] * (t0 - t5));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t14 = (t9 - t7);
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real gram_z = (t24 * t25);
-        if (!(fabs(gram_z) > k->c[41])) {
-            status = DELTA_ESINGULAR;
+        const delta_real t9 = (t8 * k->c[15]);
+        const delta_real t5 = (k->c[0] * t1);
+        const delta_real t6 = (k->c[21] - t5);
+        const delta_real t11 = (k->c[11] + (t8 * k->c[13]));
+        const delta_real t14 = (t6 - (t3 * k->c[15]));
+        const delta_real t19 = ((t4 * (t9 - t6)) - (t11 * t14));
+        const delta_real t26 = (t19 * t19);
+        const delta_real t15 = (k->c[0] * (t0 - t2));
+        const delta_real t12 = (k->c[0] * (t0 - t7));
+        const delta_real t22 = ((t11 * t15) + (t4 * t12));
+        const delta_real t10 = (t6 - t9);
+        const delta_real t23 = ((t12 * t14) - (t10 * t15));
+        const delta_real t27 = (((t22 * t22) + (t23 * t23)) + t26);
+        const delta_real t13 = (((t10 * t10) + (t11 * t11)) + (t12 * t12));
+        const delta_real t16 = (((t14 * t14) + (t4 * t4)) + (t15 * t15));
+        const delta_real t17 = ((t4 * t13) + (t11 * t16));
+        const delta_real t24 = ((t10 * t16) - (t14 * t13));
+        const delta_real t18 = (-t17);
+        const delta_real t28 = ((t23 * t18) - (t22 * t24));
+        const delta_real t29 = ((t26 * ((t27 * k->c[22]) - ((t17 * t17) + (t24 * t24)))) - (t28 * t28));
+        const delta_real fk_disc = t29;
+        if (!(fk_disc >= 0.0)) {
+            status = DELTA_EUNREACHABLE;
         } else {
-            const delta_real t13 = (0.5 / t12);
-            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-            const delta_real t23 = ((t20 * t19) + (t21 * t22));
-            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
-            const delta_real fk_disc = t26;
-            if (!(fk_disc >= 0.0)) {
-                status = DELTA_EUNREACHABLE;
+            const delta_real gram_z = (t26 * t27);
+            if (!(fabs(gram_z) > k->c[42])) {
+                status = DELTA_ESINGULAR;
             } else {
-                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-                const delta_real det_phi_x = (-t27);
-                if (!(fabs(det_phi_x) > k->c[40])) {
+                const delta_real t20 = (0.5 / t19);
+                const delta_real t30 = sqrt(t29);
+                const delta_real t31 = (t20 * t30);
+                const delta_real det_phi_x = (-t31);
+                if (!(fabs(det_phi_x) > k->c[41])) {
                     status = DELTA_ESINGULAR;
                 } else {
-                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-                    const delta_real t29 = (t20 * t28);
-                    const delta_real t30 = (t19 - t29);
-                    const delta_real t31 = (t12 * t28);
-                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
-                    const delta_real t33 = (t27 * (1.0 / t26));
-                    const delta_real t34 = (k->c[0] * t33);
-                    const delta_real t35 = (t32 * t34);
-                    const delta_real t36 = (t22 - (t21 * t28));
-                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
-                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
-                    const delta_real t39 = ((t20 - t37) + t38);
-                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
-                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
-                    const delta_real t42 = ((t21 + t40) - t41);
-                    const delta_real t43 = (thd[0] * t35);
-                    const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-                    const delta_real t45 = (t31 + t15);
-                    const delta_real t46 = ((t5 * t44) - (t6 * t45));
-                    const delta_real t47 = (t46 * t34);
-                    const delta_real t48 = (thd[1] * t47);
-                    const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-                    const delta_real t50 = (t31 + t17);
-                    const delta_real t51 = ((t2 * t49) - (t3 * t50));
-                    const delta_real t52 = (t51 * t34);
-                    const delta_real t53 = (thd[2] * t52);
-                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-                    const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
-                    const delta_real t58 = ((t12 - t56) - t57);
-                    const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-                    const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-                    const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31))))) + (thdd[0] * t32))));
-                    const delta_real t62 = (0.8660254037844386 * t54);
-                    const delta_real t63 = (0.5 * t55);
-                    const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-                    const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-                    const delta_real t66 = (t33 * (((t39 * t61) + (t37 * t64)) - (t38 * t65)));
-                    const delta_real t67 = ((k->c[16] * t66) - h_ext[0]);
-                    const delta_real t68 = (t33 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-                    const delta_real t69 = ((k->c[16] * t68) - h_ext[1]);
-                    const delta_real t70 = (t33 * (((t58 * t61) + (t56 * t64)) + (t57 * t65)));
-                    const delta_real t71 = ((k->c[17] + (k->c[16] * t70)) - h_ext[2]);
-                    const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t35 * (((t39 * t67) + (t42 * t69)) + (t58 * t71)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
-                    const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t6 * k->c[8])) + (t47 * (((t37 * t67) - (t40 * t69)) + (t56 * t71)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
-                    const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t52 * (((t41 * t69) - (t38 * t67)) + (t57 * t71)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
+                    const delta_real t21 = (t18 * t20);
+                    const delta_real t25 = (t24 * t20);
+                    const delta_real t32 = ((((t22 * t21) + (t23 * t25)) + t31) * (1.0 / t27));
+                    const delta_real t33 = (t22 * t32);
+                    const delta_real t34 = (t21 - t33);
+                    const delta_real t35 = (t19 * t32);
+                    const delta_real t36 = ((t0 * t34) - (t1 * t35));
+                    const delta_real t37 = ((t30 * (1.0 / t29)) * (t19 + t19));
+                    const delta_real t38 = (k->c[0] * t37);
+                    const delta_real t39 = (t36 * t38);
+                    const delta_real t40 = (t25 - (t23 * t32));
+                    const delta_real t41 = ((t15 * t40) - (t4 * t35));
+                    const delta_real t42 = ((t11 * t35) + (t12 * t40));
+                    const delta_real t43 = ((t22 - t41) + t42);
+                    const delta_real t44 = ((t14 * t35) + (t15 * t34));
+                    const delta_real t45 = ((t12 * t34) + (t10 * t35));
+                    const delta_real t46 = ((t23 + t44) - t45);
+                    const delta_real t47 = (thd[0] * t39);
+                    const delta_real t48 = ((0.8660254037844386 * (t40 - t11)) - (0.5 * (t34 - t10)));
+                    const delta_real t49 = (t35 + t12);
+                    const delta_real t50 = ((t7 * t48) - (t8 * t49));
+                    const delta_real t51 = (t50 * t38);
+                    const delta_real t52 = (thd[1] * t51);
+                    const delta_real t53 = (((-0.5) * (t34 - t14)) - (0.8660254037844386 * (t4 + t40)));
+                    const delta_real t54 = (t35 + t15);
+                    const delta_real t55 = ((t2 * t53) - (t3 * t54));
+                    const delta_real t56 = (t55 * t38);
+                    const delta_real t57 = (thd[2] * t56);
+                    const delta_real t58 = (((t46 * t47) - (t44 * t52)) + (t45 * t57));
+                    const delta_real t59 = (((t43 * t47) + (t41 * t52)) - (t42 * t57));
+                    const delta_real t60 = ((t4 * (t33 - t21)) - (t14 * t40));
+                    const delta_real t61 = ((t10 * t40) - (t11 * t34));
+                    const delta_real t62 = ((t19 - t60) - t61);
+                    const delta_real t63 = (((t62 * t47) + (t60 * t52)) + (t61 * t57));
+                    const delta_real t64 = (((t58 * t58) + (t59 * t59)) + (t63 * t63));
+                    const delta_real t65 = (t64 + (k->c[0] * ((thd[0] * ((2.0 * ((t1 * t63) + (t0 * t59))) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t35))))) + (thdd[0] * t36))));
+                    const delta_real t66 = (0.8660254037844386 * t58);
+                    const delta_real t67 = (0.5 * t59);
+                    const delta_real t68 = (t64 + (k->c[0] * ((thd[1] * ((2.0 * ((t8 * t63) + (t7 * (t66 - t67)))) + (thd[1] * ((k->c[0] + (t8 * t48)) + (t7 * t49))))) + (thdd[1] * t50))));
+                    const delta_real t69 = (t64 + (k->c[0] * ((thd[2] * ((2.0 * ((t3 * t63) - (t2 * (t67 + t66)))) + (thd[2] * ((k->c[0] + (t3 * t53)) + (t2 * t54))))) + (thdd[2] * t55))));
+                    const delta_real t70 = (t37 * (((t43 * t65) + (t41 * t68)) - (t42 * t69)));
+                    const delta_real t71 = ((k->c[16] * t70) - h_ext[0]);
+                    const delta_real t72 = (t37 * (((t46 * t65) - (t44 * t68)) + (t45 * t69)));
+                    const delta_real t73 = ((k->c[16] * t72) - h_ext[1]);
+                    const delta_real t74 = (t37 * (((t62 * t65) + (t60 * t68)) + (t61 * t69)));
+                    const delta_real t75 = ((k->c[17] + (k->c[16] * t74)) - h_ext[2]);
+                    const delta_real tau1 = ((((thdd[0] * k->c[7]) - (t1 * k->c[8])) + (t39 * (((t43 * t71) + (t46 * t73)) + (t62 * t75)))) + ((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))));
+                    const delta_real tau2 = ((((thdd[1] * k->c[7]) - (t8 * k->c[8])) + (t51 * (((t41 * t71) - (t44 * t73)) + (t60 * t75)))) + ((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))));
+                    const delta_real tau3 = ((((thdd[2] * k->c[7]) - (t3 * k->c[8])) + (t56 * (((t45 * t73) - (t42 * t71)) + (t61 * t75)))) + ((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))));
                     if (!(isfinite(tau1) && isfinite(tau2) && isfinite(tau3))) {
                         status = DELTA_EINVAL;
                     } else {
@@ -461,15 +470,15 @@ int delta_s_tau_joint_ext(const delta_s_coeffs *k,
                         tau[1] = tau2;
                         tau[2] = tau3;
                         if (cart != NULL) {
-                            cart->x[0] = ((k->c[20] + t8) + t30);
-                            cart->x[1] = t36;
-                            cart->x[2] = ((k->c[23] * t0) - t31);
-                            cart->xd[0] = t55;
-                            cart->xd[1] = t54;
-                            cart->xd[2] = t59;
-                            cart->xdd[0] = t66;
-                            cart->xdd[1] = t68;
-                            cart->xdd[2] = t70;
+                            cart->x[0] = ((k->c[20] + t5) + t34);
+                            cart->x[1] = t40;
+                            cart->x[2] = ((k->c[24] * t0) - t35);
+                            cart->xd[0] = t59;
+                            cart->xd[1] = t58;
+                            cart->xd[2] = t63;
+                            cart->xdd[0] = t70;
+                            cart->xdd[1] = t72;
+                            cart->xdd[2] = t74;
                         }
                     }
                 }
@@ -491,10 +500,10 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
         const delta_real t1 = (x[0] - k->c[20]);
         const delta_real t2 = (t1 * t1);
         const delta_real t3 = (t0 + t2);
-        const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[24]) - k->c[18]) * k->c[25]);
+        const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[25]) - k->c[18]) * k->c[26]);
         const delta_real t7 = (t3 - (t5 * t5));
         const delta_real disc1 = t7;
-        if (!(disc1 >= k->c[42])) {
+        if (!(disc1 >= k->c[43])) {
             status = DELTA_EUNREACHABLE;
         } else {
             const delta_real t19 = (x[1] * 0.8660254037844386);
@@ -502,19 +511,19 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
             const delta_real t21 = ((t19 - t20) - k->c[20]);
             const delta_real t22 = (t0 + (t21 * t21));
             const delta_real t24 = (x[0] * (x[0] - k->c[9]));
-            const delta_real t25 = (t0 + k->c[27]);
-            const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[26])) + t25)) * k->c[25]);
+            const delta_real t25 = (t0 + k->c[28]);
+            const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[27])) + t25)) * k->c[26]);
             const delta_real t27 = (t22 - (t26 * t26));
             const delta_real disc2 = t27;
-            if (!(disc2 >= k->c[42])) {
+            if (!(disc2 >= k->c[43])) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 const delta_real t31 = ((k->c[9] - t20) - t19);
                 const delta_real t32 = (t0 + (t31 * t31));
-                const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[26])))) * k->c[25]);
+                const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[27])))) * k->c[26]);
                 const delta_real t35 = (t32 - (t34 * t34));
                 const delta_real disc3 = t35;
-                if (!(disc3 >= k->c[42])) {
+                if (!(disc3 >= k->c[43])) {
                     status = DELTA_EUNREACHABLE;
                 } else {
                     const delta_real t6 = sqrt(t0);
@@ -529,7 +538,7 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
                             const delta_real t12 = (t11 * t8);
                             const delta_real t15 = (k->c[0] * t12);
                             const delta_real pivot1 = t15;
-                            if (!(fabs(pivot1) > k->c[43])) {
+                            if (!(fabs(pivot1) > k->c[44])) {
                                 status = DELTA_ESINGULAR;
                             } else {
                                 if (!(t27 >= 0.0)) {
@@ -539,7 +548,7 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
                                     const delta_real t40 = (t11 * t28);
                                     const delta_real t55 = (k->c[0] * t40);
                                     const delta_real pivot2 = t55;
-                                    if (!(fabs(pivot2) > k->c[43])) {
+                                    if (!(fabs(pivot2) > k->c[44])) {
                                         status = DELTA_ESINGULAR;
                                     } else {
                                         if (!(t35 >= 0.0)) {
@@ -549,7 +558,7 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
                                             const delta_real t37 = (t11 * t36);
                                             const delta_real t60 = (k->c[0] * t37);
                                             const delta_real pivot3 = t60;
-                                            if (!(fabs(pivot3) > k->c[43])) {
+                                            if (!(fabs(pivot3) > k->c[44])) {
                                                 status = DELTA_ESINGULAR;
                                             } else {
                                                 const delta_real t4 = (1.0 / t3);
@@ -574,7 +583,7 @@ int delta_s_tau_cartesian(const delta_s_coeffs *k,
                                                 const delta_real t49 = ((t47 * t44) - (t30 * t46));
                                                 const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
                                                 const delta_real det_phi_x = t50;
-                                                if (!(fabs(det_phi_x) > k->c[40])) {
+                                                if (!(fabs(det_phi_x) > k->c[41])) {
                                                     status = DELTA_ESINGULAR;
                                                 } else {
                                                     const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
@@ -639,10 +648,10 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
         const delta_real t1 = (x[0] - k->c[20]);
         const delta_real t2 = (t1 * t1);
         const delta_real t3 = (t0 + t2);
-        const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[24]) - k->c[18]) * k->c[25]);
+        const delta_real t5 = ((((t0 + ((x[1] * x[1]) + t2)) + k->c[25]) - k->c[18]) * k->c[26]);
         const delta_real t7 = (t3 - (t5 * t5));
         const delta_real disc1 = t7;
-        if (!(disc1 >= k->c[42])) {
+        if (!(disc1 >= k->c[43])) {
             status = DELTA_EUNREACHABLE;
         } else {
             const delta_real t19 = (x[1] * 0.8660254037844386);
@@ -650,19 +659,19 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
             const delta_real t21 = ((t19 - t20) - k->c[20]);
             const delta_real t22 = (t0 + (t21 * t21));
             const delta_real t24 = (x[0] * (x[0] - k->c[9]));
-            const delta_real t25 = (t0 + k->c[27]);
-            const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[26])) + t25)) * k->c[25]);
+            const delta_real t25 = (t0 + k->c[28]);
+            const delta_real t26 = ((t24 + ((x[1] * (x[1] + k->c[27])) + t25)) * k->c[26]);
             const delta_real t27 = (t22 - (t26 * t26));
             const delta_real disc2 = t27;
-            if (!(disc2 >= k->c[42])) {
+            if (!(disc2 >= k->c[43])) {
                 status = DELTA_EUNREACHABLE;
             } else {
                 const delta_real t31 = ((k->c[9] - t20) - t19);
                 const delta_real t32 = (t0 + (t31 * t31));
-                const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[26])))) * k->c[25]);
+                const delta_real t34 = ((t24 + (t25 + (x[1] * (x[1] - k->c[27])))) * k->c[26]);
                 const delta_real t35 = (t32 - (t34 * t34));
                 const delta_real disc3 = t35;
-                if (!(disc3 >= k->c[42])) {
+                if (!(disc3 >= k->c[43])) {
                     status = DELTA_EUNREACHABLE;
                 } else {
                     const delta_real t6 = sqrt(t0);
@@ -677,7 +686,7 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                             const delta_real t12 = (t11 * t8);
                             const delta_real t15 = (k->c[0] * t12);
                             const delta_real pivot1 = t15;
-                            if (!(fabs(pivot1) > k->c[43])) {
+                            if (!(fabs(pivot1) > k->c[44])) {
                                 status = DELTA_ESINGULAR;
                             } else {
                                 if (!(t27 >= 0.0)) {
@@ -687,7 +696,7 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                                     const delta_real t40 = (t11 * t28);
                                     const delta_real t55 = (k->c[0] * t40);
                                     const delta_real pivot2 = t55;
-                                    if (!(fabs(pivot2) > k->c[43])) {
+                                    if (!(fabs(pivot2) > k->c[44])) {
                                         status = DELTA_ESINGULAR;
                                     } else {
                                         if (!(t35 >= 0.0)) {
@@ -697,7 +706,7 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                                             const delta_real t37 = (t11 * t36);
                                             const delta_real t60 = (k->c[0] * t37);
                                             const delta_real pivot3 = t60;
-                                            if (!(fabs(pivot3) > k->c[43])) {
+                                            if (!(fabs(pivot3) > k->c[44])) {
                                                 status = DELTA_ESINGULAR;
                                             } else {
                                                 const delta_real t4 = (1.0 / t3);
@@ -722,7 +731,7 @@ int delta_s_tau_cartesian_ext(const delta_s_coeffs *k,
                                                 const delta_real t49 = ((t47 * t44) - (t30 * t46));
                                                 const delta_real t50 = (((t10 * t45) + (x[1] * t48)) + (t14 * t49));
                                                 const delta_real det_phi_x = t50;
-                                                if (!(fabs(det_phi_x) > k->c[40])) {
+                                                if (!(fabs(det_phi_x) > k->c[41])) {
                                                     status = DELTA_ESINGULAR;
                                                 } else {
                                                     const delta_real t16 = ((((x[1] * xd[1]) + (xd[0] * t10)) + (xd[2] * t14)) / t15);
@@ -788,126 +797,130 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        delta_real t5;
-        delta_real t6;
-        delta_sincos(th[1], &t5, &t6);
+        delta_real t7;
+        delta_real t8;
+        delta_sincos(th[1], &t7, &t8);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t7 = (t6 * k->c[15]);
-        const delta_real t8 = (k->c[0] * t1);
-        const delta_real t9 = (k->c[21] - t8);
-        const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
-        const delta_real t11 = (t9 - (t3 * k->c[15]));
-        const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t24 = (t12 * t12);
-        const delta_real t17 = (k->c[0] * (t0 - t2));
-        const delta_real t15 = (k->c[0] * (t0 - t5));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t14 = (t9 - t7);
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real gram_z = (t24 * t25);
-        if (!(fabs(gram_z) > k->c[41])) {
-            status = DELTA_ESINGULAR;
+        const delta_real t9 = (t8 * k->c[15]);
+        const delta_real t5 = (k->c[0] * t1);
+        const delta_real t6 = (k->c[21] - t5);
+        const delta_real t11 = (k->c[11] + (t8 * k->c[13]));
+        const delta_real t14 = (t6 - (t3 * k->c[15]));
+        const delta_real t19 = ((t4 * (t9 - t6)) - (t11 * t14));
+        const delta_real t26 = (t19 * t19);
+        const delta_real t15 = (k->c[0] * (t0 - t2));
+        const delta_real t12 = (k->c[0] * (t0 - t7));
+        const delta_real t22 = ((t11 * t15) + (t4 * t12));
+        const delta_real t10 = (t6 - t9);
+        const delta_real t23 = ((t12 * t14) - (t10 * t15));
+        const delta_real t27 = (((t22 * t22) + (t23 * t23)) + t26);
+        const delta_real t13 = (((t10 * t10) + (t11 * t11)) + (t12 * t12));
+        const delta_real t16 = (((t14 * t14) + (t4 * t4)) + (t15 * t15));
+        const delta_real t17 = ((t4 * t13) + (t11 * t16));
+        const delta_real t24 = ((t10 * t16) - (t14 * t13));
+        const delta_real t18 = (-t17);
+        const delta_real t28 = ((t23 * t18) - (t22 * t24));
+        const delta_real t29 = ((t26 * ((t27 * k->c[22]) - ((t17 * t17) + (t24 * t24)))) - (t28 * t28));
+        const delta_real fk_disc = t29;
+        if (!(fk_disc >= 0.0)) {
+            status = DELTA_EUNREACHABLE;
         } else {
-            const delta_real t13 = (0.5 / t12);
-            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-            const delta_real t23 = ((t20 * t19) + (t21 * t22));
-            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
-            const delta_real fk_disc = t26;
-            if (!(fk_disc >= 0.0)) {
-                status = DELTA_EUNREACHABLE;
+            const delta_real gram_z = (t26 * t27);
+            if (!(fabs(gram_z) > k->c[42])) {
+                status = DELTA_ESINGULAR;
             } else {
-                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-                const delta_real det_phi_x = (-t27);
-                if (!(fabs(det_phi_x) > k->c[40])) {
+                const delta_real t20 = (0.5 / t19);
+                const delta_real t30 = sqrt(t29);
+                const delta_real t31 = (t20 * t30);
+                const delta_real det_phi_x = (-t31);
+                if (!(fabs(det_phi_x) > k->c[41])) {
                     status = DELTA_ESINGULAR;
                 } else {
-                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-                    const delta_real t29 = (t20 * t28);
-                    const delta_real t30 = (t19 - t29);
-                    const delta_real t31 = (t12 * t28);
-                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
-                    const delta_real t36 = (t22 - (t21 * t28));
-                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
-                    const delta_real t58 = ((t12 - t56) - t57);
-                    const delta_real t33 = (t27 * (1.0 / t26));
-                    const delta_real t34 = (k->c[0] * t33);
-                    const delta_real t35 = (t32 * t34);
-                    const delta_real t73 = (t33 * (k->c[16] * (t58 * t35)));
-                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
-                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
-                    const delta_real t42 = ((t21 + t40) - t41);
-                    const delta_real t74 = (t33 * (k->c[16] * (t42 * t35)));
-                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
-                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
-                    const delta_real t39 = ((t20 - t37) + t38);
-                    const delta_real t75 = (t33 * (k->c[16] * (t39 * t35)));
-                    const delta_real t76 = (k->c[7] + (t32 * (k->c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
-                    const delta_real pd1 = t76;
-                    if (!(pd1 > k->c[44])) {
+                    const delta_real t21 = (t18 * t20);
+                    const delta_real t25 = (t24 * t20);
+                    const delta_real t32 = ((((t22 * t21) + (t23 * t25)) + t31) * (1.0 / t27));
+                    const delta_real t33 = (t22 * t32);
+                    const delta_real t34 = (t21 - t33);
+                    const delta_real t35 = (t19 * t32);
+                    const delta_real t36 = ((t0 * t34) - (t1 * t35));
+                    const delta_real t40 = (t25 - (t23 * t32));
+                    const delta_real t60 = ((t4 * (t33 - t21)) - (t14 * t40));
+                    const delta_real t61 = ((t10 * t40) - (t11 * t34));
+                    const delta_real t62 = ((t19 - t60) - t61);
+                    const delta_real t37 = ((t30 * (1.0 / t29)) * (t19 + t19));
+                    const delta_real t38 = (k->c[0] * t37);
+                    const delta_real t39 = (t36 * t38);
+                    const delta_real t77 = (t37 * (k->c[16] * (t62 * t39)));
+                    const delta_real t44 = ((t14 * t35) + (t15 * t34));
+                    const delta_real t45 = ((t12 * t34) + (t10 * t35));
+                    const delta_real t46 = ((t23 + t44) - t45);
+                    const delta_real t78 = (t37 * (k->c[16] * (t46 * t39)));
+                    const delta_real t41 = ((t15 * t40) - (t4 * t35));
+                    const delta_real t42 = ((t11 * t35) + (t12 * t40));
+                    const delta_real t43 = ((t22 - t41) + t42);
+                    const delta_real t79 = (t37 * (k->c[16] * (t43 * t39)));
+                    const delta_real t80 = (k->c[7] + (t36 * (k->c[0] * (((t62 * t77) + (t46 * t78)) + (t43 * t79)))));
+                    const delta_real pd1 = t80;
+                    if (!(pd1 > k->c[45])) {
                         status = DELTA_ESINGULAR;
                     } else {
-                        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-                        const delta_real t45 = (t31 + t15);
-                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-                        const delta_real t47 = (t46 * t34);
-                        const delta_real t80 = (t33 * (k->c[16] * (t56 * t47)));
-                        const delta_real t81 = (-t40);
-                        const delta_real t82 = (t33 * (k->c[16] * (t81 * t47)));
-                        const delta_real t83 = (t33 * (k->c[16] * (t37 * t47)));
-                        const delta_real t78 = (t46 * (k->c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
-                        const delta_real t77 = (1.0 / t76);
-                        const delta_real t79 = (t78 * t77);
-                        const delta_real t84 = ((k->c[7] + (t46 * (k->c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
-                        const delta_real pd2 = t84;
-                        if (!(pd2 > k->c[44])) {
+                        const delta_real t48 = ((0.8660254037844386 * (t40 - t11)) - (0.5 * (t34 - t10)));
+                        const delta_real t49 = (t35 + t12);
+                        const delta_real t50 = ((t7 * t48) - (t8 * t49));
+                        const delta_real t51 = (t50 * t38);
+                        const delta_real t84 = (t37 * (k->c[16] * (t60 * t51)));
+                        const delta_real t85 = (-t44);
+                        const delta_real t86 = (t37 * (k->c[16] * (t85 * t51)));
+                        const delta_real t87 = (t37 * (k->c[16] * (t41 * t51)));
+                        const delta_real t82 = (t50 * (k->c[0] * (((t60 * t77) - (t44 * t78)) + (t41 * t79))));
+                        const delta_real t81 = (1.0 / t80);
+                        const delta_real t83 = (t82 * t81);
+                        const delta_real t88 = ((k->c[7] + (t50 * (k->c[0] * (((t60 * t84) + (t85 * t86)) + (t41 * t87))))) - (t82 * t83));
+                        const delta_real pd2 = t88;
+                        if (!(pd2 > k->c[45])) {
                             status = DELTA_ESINGULAR;
                         } else {
-                            const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-                            const delta_real t50 = (t31 + t17);
-                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
-                            const delta_real t52 = (t51 * t34);
-                            const delta_real t91 = (-t38);
-                            const delta_real t87 = (t51 * (k->c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
-                            const delta_real t88 = (t87 * t77);
-                            const delta_real t89 = ((t51 * (k->c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
-                            const delta_real t85 = (1.0 / t84);
-                            const delta_real t90 = (t85 * t89);
-                            const delta_real t92 = (((k->c[7] + (t51 * (k->c[0] * (((t57 * (t33 * (k->c[16] * (t57 * t52)))) + (t41 * (t33 * (k->c[16] * (t41 * t52))))) + (t91 * (t33 * (k->c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
-                            const delta_real pd3 = t92;
-                            if (!(pd3 > k->c[44])) {
+                            const delta_real t53 = (((-0.5) * (t34 - t14)) - (0.8660254037844386 * (t4 + t40)));
+                            const delta_real t54 = (t35 + t15);
+                            const delta_real t55 = ((t2 * t53) - (t3 * t54));
+                            const delta_real t56 = (t55 * t38);
+                            const delta_real t95 = (-t42);
+                            const delta_real t91 = (t55 * (k->c[0] * (((t61 * t77) + (t45 * t78)) - (t42 * t79))));
+                            const delta_real t92 = (t91 * t81);
+                            const delta_real t93 = ((t55 * (k->c[0] * (((t61 * t84) + (t45 * t86)) - (t42 * t87)))) - (t82 * t92));
+                            const delta_real t89 = (1.0 / t88);
+                            const delta_real t94 = (t89 * t93);
+                            const delta_real t96 = (((k->c[7] + (t55 * (k->c[0] * (((t61 * (t37 * (k->c[16] * (t61 * t56)))) + (t45 * (t37 * (k->c[16] * (t45 * t56))))) + (t95 * (t37 * (k->c[16] * (t95 * t56)))))))) - (t91 * t92)) - (t93 * t94));
+                            const delta_real pd3 = t96;
+                            if (!(pd3 > k->c[45])) {
                                 status = DELTA_ESINGULAR;
                             } else {
-                                const delta_real t43 = (thd[0] * t35);
-                                const delta_real t48 = (thd[1] * t47);
-                                const delta_real t53 = (thd[2] * t52);
-                                const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-                                const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-                                const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-                                const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-                                const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31)))));
-                                const delta_real t62 = (t60 + (k->c[0] * t61));
-                                const delta_real t63 = (0.8660254037844386 * t54);
-                                const delta_real t64 = (0.5 * t55);
-                                const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
-                                const delta_real t66 = (t60 + (k->c[0] * t65));
-                                const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
-                                const delta_real t68 = (t60 + (k->c[0] * t67));
-                                const delta_real t69 = (k->c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68))));
-                                const delta_real t70 = (k->c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68))));
-                                const delta_real t71 = (k->c[17] + (k->c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68)))));
-                                const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k->c[8]))));
-                                const delta_real t86 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k->c[8])))) - (t72 * t79));
-                                const delta_real t93 = ((1.0 / t92) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k->c[8])))) - (t72 * t88)) - (t90 * t86)));
-                                const delta_real t94 = ((t85 * t86) - (t90 * t93));
-                                const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
-                                const delta_real acc1 = t95;
-                                const delta_real acc2 = t94;
-                                const delta_real acc3 = t93;
+                                const delta_real t47 = (thd[0] * t39);
+                                const delta_real t52 = (thd[1] * t51);
+                                const delta_real t57 = (thd[2] * t56);
+                                const delta_real t58 = (((t46 * t47) - (t44 * t52)) + (t45 * t57));
+                                const delta_real t59 = (((t43 * t47) + (t41 * t52)) - (t42 * t57));
+                                const delta_real t63 = (((t62 * t47) + (t60 * t52)) + (t61 * t57));
+                                const delta_real t64 = (((t58 * t58) + (t59 * t59)) + (t63 * t63));
+                                const delta_real t65 = (thd[0] * ((2.0 * ((t1 * t63) + (t0 * t59))) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t35)))));
+                                const delta_real t66 = (t64 + (k->c[0] * t65));
+                                const delta_real t67 = (0.8660254037844386 * t58);
+                                const delta_real t68 = (0.5 * t59);
+                                const delta_real t69 = (thd[1] * ((2.0 * ((t8 * t63) + (t7 * (t67 - t68)))) + (thd[1] * ((k->c[0] + (t8 * t48)) + (t7 * t49)))));
+                                const delta_real t70 = (t64 + (k->c[0] * t69));
+                                const delta_real t71 = (thd[2] * ((2.0 * ((t3 * t63) - (t2 * (t68 + t67)))) + (thd[2] * ((k->c[0] + (t3 * t53)) + (t2 * t54)))));
+                                const delta_real t72 = (t64 + (k->c[0] * t71));
+                                const delta_real t73 = (k->c[16] * (t37 * (((t43 * t66) + (t41 * t70)) - (t42 * t72))));
+                                const delta_real t74 = (k->c[16] * (t37 * (((t46 * t66) - (t44 * t70)) + (t45 * t72))));
+                                const delta_real t75 = (k->c[17] + (k->c[16] * (t37 * (((t62 * t66) + (t60 * t70)) + (t61 * t72)))));
+                                const delta_real t76 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t39 * (((t43 * t73) + (t46 * t74)) + (t62 * t75))) - (t1 * k->c[8]))));
+                                const delta_real t90 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t51 * (((t41 * t73) - (t44 * t74)) + (t60 * t75))) - (t8 * k->c[8])))) - (t76 * t83));
+                                const delta_real t97 = ((1.0 / t96) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t56 * (((t45 * t74) - (t42 * t73)) + (t61 * t75))) - (t3 * k->c[8])))) - (t76 * t92)) - (t94 * t90)));
+                                const delta_real t98 = ((t89 * t90) - (t94 * t97));
+                                const delta_real t99 = (((t76 * t81) - (t83 * t98)) - (t92 * t97));
+                                const delta_real acc1 = t99;
+                                const delta_real acc2 = t98;
+                                const delta_real acc3 = t97;
                                 if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
                                     status = DELTA_EINVAL;
                                 } else {
@@ -915,18 +928,18 @@ int delta_s_forward_joint(const delta_s_coeffs *k,
                                     thdd[1] = acc2;
                                     thdd[2] = acc3;
                                     if (cart != NULL) {
-                                        const delta_real t96 = (t60 + (k->c[0] * (t61 + (t32 * t95))));
-                                        const delta_real t97 = (t60 + (k->c[0] * (t65 + (t46 * t94))));
-                                        const delta_real t98 = (t60 + (k->c[0] * (t67 + (t51 * t93))));
-                                        cart->x[0] = ((k->c[20] + t8) + t30);
-                                        cart->x[1] = t36;
-                                        cart->x[2] = ((k->c[23] * t0) - t31);
-                                        cart->xd[0] = t55;
-                                        cart->xd[1] = t54;
-                                        cart->xd[2] = t59;
-                                        cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
-                                        cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
-                                        cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                                        const delta_real t100 = (t64 + (k->c[0] * (t65 + (t36 * t99))));
+                                        const delta_real t101 = (t64 + (k->c[0] * (t69 + (t50 * t98))));
+                                        const delta_real t102 = (t64 + (k->c[0] * (t71 + (t55 * t97))));
+                                        cart->x[0] = ((k->c[20] + t5) + t34);
+                                        cart->x[1] = t40;
+                                        cart->x[2] = ((k->c[24] * t0) - t35);
+                                        cart->xd[0] = t59;
+                                        cart->xd[1] = t58;
+                                        cart->xd[2] = t63;
+                                        cart->xdd[0] = (t37 * (((t43 * t100) + (t41 * t101)) + (t95 * t102)));
+                                        cart->xdd[1] = (t37 * (((t46 * t100) + (t85 * t101)) + (t45 * t102)));
+                                        cart->xdd[2] = (t37 * (((t62 * t100) + (t60 * t101)) + (t61 * t102)));
                                     }
                                 }
                             }
@@ -954,126 +967,130 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        delta_real t5;
-        delta_real t6;
-        delta_sincos(th[1], &t5, &t6);
+        delta_real t7;
+        delta_real t8;
+        delta_sincos(th[1], &t7, &t8);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t7 = (t6 * k->c[15]);
-        const delta_real t8 = (k->c[0] * t1);
-        const delta_real t9 = (k->c[21] - t8);
-        const delta_real t10 = (k->c[11] + (t6 * k->c[13]));
-        const delta_real t11 = (t9 - (t3 * k->c[15]));
-        const delta_real t12 = ((t4 * (t7 - t9)) - (t10 * t11));
-        const delta_real t24 = (t12 * t12);
-        const delta_real t17 = (k->c[0] * (t0 - t2));
-        const delta_real t15 = (k->c[0] * (t0 - t5));
-        const delta_real t20 = ((t10 * t17) + (t4 * t15));
-        const delta_real t14 = (t9 - t7);
-        const delta_real t21 = ((t15 * t11) - (t14 * t17));
-        const delta_real t25 = (((t20 * t20) + (t21 * t21)) + t24);
-        const delta_real gram_z = (t24 * t25);
-        if (!(fabs(gram_z) > k->c[41])) {
-            status = DELTA_ESINGULAR;
+        const delta_real t9 = (t8 * k->c[15]);
+        const delta_real t5 = (k->c[0] * t1);
+        const delta_real t6 = (k->c[21] - t5);
+        const delta_real t11 = (k->c[11] + (t8 * k->c[13]));
+        const delta_real t14 = (t6 - (t3 * k->c[15]));
+        const delta_real t19 = ((t4 * (t9 - t6)) - (t11 * t14));
+        const delta_real t26 = (t19 * t19);
+        const delta_real t15 = (k->c[0] * (t0 - t2));
+        const delta_real t12 = (k->c[0] * (t0 - t7));
+        const delta_real t22 = ((t11 * t15) + (t4 * t12));
+        const delta_real t10 = (t6 - t9);
+        const delta_real t23 = ((t12 * t14) - (t10 * t15));
+        const delta_real t27 = (((t22 * t22) + (t23 * t23)) + t26);
+        const delta_real t13 = (((t10 * t10) + (t11 * t11)) + (t12 * t12));
+        const delta_real t16 = (((t14 * t14) + (t4 * t4)) + (t15 * t15));
+        const delta_real t17 = ((t4 * t13) + (t11 * t16));
+        const delta_real t24 = ((t10 * t16) - (t14 * t13));
+        const delta_real t18 = (-t17);
+        const delta_real t28 = ((t23 * t18) - (t22 * t24));
+        const delta_real t29 = ((t26 * ((t27 * k->c[22]) - ((t17 * t17) + (t24 * t24)))) - (t28 * t28));
+        const delta_real fk_disc = t29;
+        if (!(fk_disc >= 0.0)) {
+            status = DELTA_EUNREACHABLE;
         } else {
-            const delta_real t13 = (0.5 / t12);
-            const delta_real t16 = (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-            const delta_real t18 = (((t11 * t11) + (t4 * t4)) + (t17 * t17));
-            const delta_real t19 = (t13 * (-((t4 * t16) + (t10 * t18))));
-            const delta_real t22 = (t13 * ((t14 * t18) - (t11 * t16)));
-            const delta_real t23 = ((t20 * t19) + (t21 * t22));
-            const delta_real t26 = ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k->c[18])));
-            const delta_real fk_disc = t26;
-            if (!(fk_disc >= 0.0)) {
-                status = DELTA_EUNREACHABLE;
+            const delta_real gram_z = (t26 * t27);
+            if (!(fabs(gram_z) > k->c[42])) {
+                status = DELTA_ESINGULAR;
             } else {
-                const delta_real t27 = (delta_sign(t12) * sqrt(t26));
-                const delta_real det_phi_x = (-t27);
-                if (!(fabs(det_phi_x) > k->c[40])) {
+                const delta_real t20 = (0.5 / t19);
+                const delta_real t30 = sqrt(t29);
+                const delta_real t31 = (t20 * t30);
+                const delta_real det_phi_x = (-t31);
+                if (!(fabs(det_phi_x) > k->c[41])) {
                     status = DELTA_ESINGULAR;
                 } else {
-                    const delta_real t28 = ((t23 + t27) * (1.0 / t25));
-                    const delta_real t29 = (t20 * t28);
-                    const delta_real t30 = (t19 - t29);
-                    const delta_real t31 = (t12 * t28);
-                    const delta_real t32 = ((t0 * t30) - (t1 * t31));
-                    const delta_real t36 = (t22 - (t21 * t28));
-                    const delta_real t56 = ((t4 * (t29 - t19)) - (t11 * t36));
-                    const delta_real t57 = ((t14 * t36) - (t10 * t30));
-                    const delta_real t58 = ((t12 - t56) - t57);
-                    const delta_real t33 = (t27 * (1.0 / t26));
-                    const delta_real t34 = (k->c[0] * t33);
-                    const delta_real t35 = (t32 * t34);
-                    const delta_real t73 = (t33 * (k->c[16] * (t58 * t35)));
-                    const delta_real t40 = ((t11 * t31) + (t17 * t30));
-                    const delta_real t41 = ((t15 * t30) + (t14 * t31));
-                    const delta_real t42 = ((t21 + t40) - t41);
-                    const delta_real t74 = (t33 * (k->c[16] * (t42 * t35)));
-                    const delta_real t37 = ((t17 * t36) - (t4 * t31));
-                    const delta_real t38 = ((t10 * t31) + (t15 * t36));
-                    const delta_real t39 = ((t20 - t37) + t38);
-                    const delta_real t75 = (t33 * (k->c[16] * (t39 * t35)));
-                    const delta_real t76 = (k->c[7] + (t32 * (k->c[0] * (((t58 * t73) + (t42 * t74)) + (t39 * t75)))));
-                    const delta_real pd1 = t76;
-                    if (!(pd1 > k->c[44])) {
+                    const delta_real t21 = (t18 * t20);
+                    const delta_real t25 = (t24 * t20);
+                    const delta_real t32 = ((((t22 * t21) + (t23 * t25)) + t31) * (1.0 / t27));
+                    const delta_real t33 = (t22 * t32);
+                    const delta_real t34 = (t21 - t33);
+                    const delta_real t35 = (t19 * t32);
+                    const delta_real t36 = ((t0 * t34) - (t1 * t35));
+                    const delta_real t40 = (t25 - (t23 * t32));
+                    const delta_real t60 = ((t4 * (t33 - t21)) - (t14 * t40));
+                    const delta_real t61 = ((t10 * t40) - (t11 * t34));
+                    const delta_real t62 = ((t19 - t60) - t61);
+                    const delta_real t37 = ((t30 * (1.0 / t29)) * (t19 + t19));
+                    const delta_real t38 = (k->c[0] * t37);
+                    const delta_real t39 = (t36 * t38);
+                    const delta_real t77 = (t37 * (k->c[16] * (t62 * t39)));
+                    const delta_real t44 = ((t14 * t35) + (t15 * t34));
+                    const delta_real t45 = ((t12 * t34) + (t10 * t35));
+                    const delta_real t46 = ((t23 + t44) - t45);
+                    const delta_real t78 = (t37 * (k->c[16] * (t46 * t39)));
+                    const delta_real t41 = ((t15 * t40) - (t4 * t35));
+                    const delta_real t42 = ((t11 * t35) + (t12 * t40));
+                    const delta_real t43 = ((t22 - t41) + t42);
+                    const delta_real t79 = (t37 * (k->c[16] * (t43 * t39)));
+                    const delta_real t80 = (k->c[7] + (t36 * (k->c[0] * (((t62 * t77) + (t46 * t78)) + (t43 * t79)))));
+                    const delta_real pd1 = t80;
+                    if (!(pd1 > k->c[45])) {
                         status = DELTA_ESINGULAR;
                     } else {
-                        const delta_real t44 = ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t30 - t14)));
-                        const delta_real t45 = (t31 + t15);
-                        const delta_real t46 = ((t5 * t44) - (t6 * t45));
-                        const delta_real t47 = (t46 * t34);
-                        const delta_real t80 = (t33 * (k->c[16] * (t56 * t47)));
-                        const delta_real t81 = (-t40);
-                        const delta_real t82 = (t33 * (k->c[16] * (t81 * t47)));
-                        const delta_real t83 = (t33 * (k->c[16] * (t37 * t47)));
-                        const delta_real t78 = (t46 * (k->c[0] * (((t56 * t73) - (t40 * t74)) + (t37 * t75))));
-                        const delta_real t77 = (1.0 / t76);
-                        const delta_real t79 = (t78 * t77);
-                        const delta_real t84 = ((k->c[7] + (t46 * (k->c[0] * (((t56 * t80) + (t81 * t82)) + (t37 * t83))))) - (t78 * t79));
-                        const delta_real pd2 = t84;
-                        if (!(pd2 > k->c[44])) {
+                        const delta_real t48 = ((0.8660254037844386 * (t40 - t11)) - (0.5 * (t34 - t10)));
+                        const delta_real t49 = (t35 + t12);
+                        const delta_real t50 = ((t7 * t48) - (t8 * t49));
+                        const delta_real t51 = (t50 * t38);
+                        const delta_real t84 = (t37 * (k->c[16] * (t60 * t51)));
+                        const delta_real t85 = (-t44);
+                        const delta_real t86 = (t37 * (k->c[16] * (t85 * t51)));
+                        const delta_real t87 = (t37 * (k->c[16] * (t41 * t51)));
+                        const delta_real t82 = (t50 * (k->c[0] * (((t60 * t77) - (t44 * t78)) + (t41 * t79))));
+                        const delta_real t81 = (1.0 / t80);
+                        const delta_real t83 = (t82 * t81);
+                        const delta_real t88 = ((k->c[7] + (t50 * (k->c[0] * (((t60 * t84) + (t85 * t86)) + (t41 * t87))))) - (t82 * t83));
+                        const delta_real pd2 = t88;
+                        if (!(pd2 > k->c[45])) {
                             status = DELTA_ESINGULAR;
                         } else {
-                            const delta_real t49 = (((-0.5) * (t30 - t11)) - (0.8660254037844386 * (t4 + t36)));
-                            const delta_real t50 = (t31 + t17);
-                            const delta_real t51 = ((t2 * t49) - (t3 * t50));
-                            const delta_real t52 = (t51 * t34);
-                            const delta_real t91 = (-t38);
-                            const delta_real t87 = (t51 * (k->c[0] * (((t57 * t73) + (t41 * t74)) - (t38 * t75))));
-                            const delta_real t88 = (t87 * t77);
-                            const delta_real t89 = ((t51 * (k->c[0] * (((t57 * t80) + (t41 * t82)) - (t38 * t83)))) - (t78 * t88));
-                            const delta_real t85 = (1.0 / t84);
-                            const delta_real t90 = (t85 * t89);
-                            const delta_real t92 = (((k->c[7] + (t51 * (k->c[0] * (((t57 * (t33 * (k->c[16] * (t57 * t52)))) + (t41 * (t33 * (k->c[16] * (t41 * t52))))) + (t91 * (t33 * (k->c[16] * (t91 * t52)))))))) - (t87 * t88)) - (t89 * t90));
-                            const delta_real pd3 = t92;
-                            if (!(pd3 > k->c[44])) {
+                            const delta_real t53 = (((-0.5) * (t34 - t14)) - (0.8660254037844386 * (t4 + t40)));
+                            const delta_real t54 = (t35 + t15);
+                            const delta_real t55 = ((t2 * t53) - (t3 * t54));
+                            const delta_real t56 = (t55 * t38);
+                            const delta_real t95 = (-t42);
+                            const delta_real t91 = (t55 * (k->c[0] * (((t61 * t77) + (t45 * t78)) - (t42 * t79))));
+                            const delta_real t92 = (t91 * t81);
+                            const delta_real t93 = ((t55 * (k->c[0] * (((t61 * t84) + (t45 * t86)) - (t42 * t87)))) - (t82 * t92));
+                            const delta_real t89 = (1.0 / t88);
+                            const delta_real t94 = (t89 * t93);
+                            const delta_real t96 = (((k->c[7] + (t55 * (k->c[0] * (((t61 * (t37 * (k->c[16] * (t61 * t56)))) + (t45 * (t37 * (k->c[16] * (t45 * t56))))) + (t95 * (t37 * (k->c[16] * (t95 * t56)))))))) - (t91 * t92)) - (t93 * t94));
+                            const delta_real pd3 = t96;
+                            if (!(pd3 > k->c[45])) {
                                 status = DELTA_ESINGULAR;
                             } else {
-                                const delta_real t43 = (thd[0] * t35);
-                                const delta_real t48 = (thd[1] * t47);
-                                const delta_real t53 = (thd[2] * t52);
-                                const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-                                const delta_real t55 = (((t39 * t43) + (t37 * t48)) - (t38 * t53));
-                                const delta_real t59 = (((t58 * t43) + (t56 * t48)) + (t57 * t53));
-                                const delta_real t60 = (((t54 * t54) + (t55 * t55)) + (t59 * t59));
-                                const delta_real t61 = (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t55))) + (thd[0] * ((k->c[0] + (t1 * t30)) + (t0 * t31)))));
-                                const delta_real t62 = (t60 + (k->c[0] * t61));
-                                const delta_real t63 = (0.8660254037844386 * t54);
-                                const delta_real t64 = (0.5 * t55);
-                                const delta_real t65 = (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k->c[0] + (t6 * t44)) + (t5 * t45)))));
-                                const delta_real t66 = (t60 + (k->c[0] * t65));
-                                const delta_real t67 = (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k->c[0] + (t3 * t49)) + (t2 * t50)))));
-                                const delta_real t68 = (t60 + (k->c[0] * t67));
-                                const delta_real t69 = ((k->c[16] * (t33 * (((t39 * t62) + (t37 * t66)) - (t38 * t68)))) - h_ext[0]);
-                                const delta_real t70 = ((k->c[16] * (t33 * (((t42 * t62) - (t40 * t66)) + (t41 * t68)))) - h_ext[1]);
-                                const delta_real t71 = ((k->c[17] + (k->c[16] * (t33 * (((t58 * t62) + (t56 * t66)) + (t57 * t68))))) - h_ext[2]);
-                                const delta_real t72 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t35 * (((t39 * t69) + (t42 * t70)) + (t58 * t71))) - (t1 * k->c[8]))));
-                                const delta_real t86 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t47 * (((t37 * t69) - (t40 * t70)) + (t56 * t71))) - (t6 * k->c[8])))) - (t72 * t79));
-                                const delta_real t93 = ((1.0 / t92) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t52 * (((t41 * t70) - (t38 * t69)) + (t57 * t71))) - (t3 * k->c[8])))) - (t72 * t88)) - (t90 * t86)));
-                                const delta_real t94 = ((t85 * t86) - (t90 * t93));
-                                const delta_real t95 = (((t72 * t77) - (t79 * t94)) - (t88 * t93));
-                                const delta_real acc1 = t95;
-                                const delta_real acc2 = t94;
-                                const delta_real acc3 = t93;
+                                const delta_real t47 = (thd[0] * t39);
+                                const delta_real t52 = (thd[1] * t51);
+                                const delta_real t57 = (thd[2] * t56);
+                                const delta_real t58 = (((t46 * t47) - (t44 * t52)) + (t45 * t57));
+                                const delta_real t59 = (((t43 * t47) + (t41 * t52)) - (t42 * t57));
+                                const delta_real t63 = (((t62 * t47) + (t60 * t52)) + (t61 * t57));
+                                const delta_real t64 = (((t58 * t58) + (t59 * t59)) + (t63 * t63));
+                                const delta_real t65 = (thd[0] * ((2.0 * ((t1 * t63) + (t0 * t59))) + (thd[0] * ((k->c[0] + (t1 * t34)) + (t0 * t35)))));
+                                const delta_real t66 = (t64 + (k->c[0] * t65));
+                                const delta_real t67 = (0.8660254037844386 * t58);
+                                const delta_real t68 = (0.5 * t59);
+                                const delta_real t69 = (thd[1] * ((2.0 * ((t8 * t63) + (t7 * (t67 - t68)))) + (thd[1] * ((k->c[0] + (t8 * t48)) + (t7 * t49)))));
+                                const delta_real t70 = (t64 + (k->c[0] * t69));
+                                const delta_real t71 = (thd[2] * ((2.0 * ((t3 * t63) - (t2 * (t68 + t67)))) + (thd[2] * ((k->c[0] + (t3 * t53)) + (t2 * t54)))));
+                                const delta_real t72 = (t64 + (k->c[0] * t71));
+                                const delta_real t73 = ((k->c[16] * (t37 * (((t43 * t66) + (t41 * t70)) - (t42 * t72)))) - h_ext[0]);
+                                const delta_real t74 = ((k->c[16] * (t37 * (((t46 * t66) - (t44 * t70)) + (t45 * t72)))) - h_ext[1]);
+                                const delta_real t75 = ((k->c[17] + (k->c[16] * (t37 * (((t62 * t66) + (t60 * t70)) + (t61 * t72))))) - h_ext[2]);
+                                const delta_real t76 = (tau[0] - (((thd[0] * k->c[1]) + (k->c[4] * delta_sign(thd[0]))) + ((t39 * (((t43 * t73) + (t46 * t74)) + (t62 * t75))) - (t1 * k->c[8]))));
+                                const delta_real t90 = ((tau[1] - (((thd[1] * k->c[2]) + (k->c[5] * delta_sign(thd[1]))) + ((t51 * (((t41 * t73) - (t44 * t74)) + (t60 * t75))) - (t8 * k->c[8])))) - (t76 * t83));
+                                const delta_real t97 = ((1.0 / t96) * (((tau[2] - (((thd[2] * k->c[3]) + (k->c[6] * delta_sign(thd[2]))) + ((t56 * (((t45 * t74) - (t42 * t73)) + (t61 * t75))) - (t3 * k->c[8])))) - (t76 * t92)) - (t94 * t90)));
+                                const delta_real t98 = ((t89 * t90) - (t94 * t97));
+                                const delta_real t99 = (((t76 * t81) - (t83 * t98)) - (t92 * t97));
+                                const delta_real acc1 = t99;
+                                const delta_real acc2 = t98;
+                                const delta_real acc3 = t97;
                                 if (!(isfinite(acc1) && isfinite(acc2) && isfinite(acc3))) {
                                     status = DELTA_EINVAL;
                                 } else {
@@ -1081,18 +1098,18 @@ int delta_s_forward_joint_ext(const delta_s_coeffs *k,
                                     thdd[1] = acc2;
                                     thdd[2] = acc3;
                                     if (cart != NULL) {
-                                        const delta_real t96 = (t60 + (k->c[0] * (t61 + (t32 * t95))));
-                                        const delta_real t97 = (t60 + (k->c[0] * (t65 + (t46 * t94))));
-                                        const delta_real t98 = (t60 + (k->c[0] * (t67 + (t51 * t93))));
-                                        cart->x[0] = ((k->c[20] + t8) + t30);
-                                        cart->x[1] = t36;
-                                        cart->x[2] = ((k->c[23] * t0) - t31);
-                                        cart->xd[0] = t55;
-                                        cart->xd[1] = t54;
-                                        cart->xd[2] = t59;
-                                        cart->xdd[0] = (t33 * (((t39 * t96) + (t37 * t97)) + (t91 * t98)));
-                                        cart->xdd[1] = (t33 * (((t42 * t96) + (t81 * t97)) + (t41 * t98)));
-                                        cart->xdd[2] = (t33 * (((t58 * t96) + (t56 * t97)) + (t57 * t98)));
+                                        const delta_real t100 = (t64 + (k->c[0] * (t65 + (t36 * t99))));
+                                        const delta_real t101 = (t64 + (k->c[0] * (t69 + (t50 * t98))));
+                                        const delta_real t102 = (t64 + (k->c[0] * (t71 + (t55 * t97))));
+                                        cart->x[0] = ((k->c[20] + t5) + t34);
+                                        cart->x[1] = t40;
+                                        cart->x[2] = ((k->c[24] * t0) - t35);
+                                        cart->xd[0] = t59;
+                                        cart->xd[1] = t58;
+                                        cart->xd[2] = t63;
+                                        cart->xdd[0] = (t37 * (((t43 * t100) + (t41 * t101)) + (t95 * t102)));
+                                        cart->xdd[1] = (t37 * (((t46 * t100) + (t85 * t101)) + (t45 * t102)));
+                                        cart->xdd[2] = (t37 * (((t62 * t100) + (t60 * t101)) + (t61 * t102)));
                                     }
                                 }
                             }
@@ -1119,84 +1136,88 @@ int delta_s_mass_joint(const delta_s_coeffs *k,
         delta_real t2;
         delta_real t3;
         delta_sincos(th[2], &t2, &t3);
-        delta_real t5;
         delta_real t6;
-        delta_sincos(th[1], &t5, &t6);
+        delta_real t7;
+        delta_sincos(th[1], &t6, &t7);
         const delta_real t4 = (k->c[11] + (t3 * k->c[13]));
-        const delta_real t7 = (t6 * k->c[15]);
-        const delta_real t8 = (k->c[21] - (k->c[0] * t1));
-        const delta_real t9 = (k->c[11] + (t6 * k->c[13]));
-        const delta_real t10 = (t8 - (t3 * k->c[15]));
-        const delta_real t11 = ((t4 * (t7 - t8)) - (t9 * t10));
-        const delta_real t23 = (t11 * t11);
-        const delta_real t16 = (k->c[0] * (t0 - t2));
-        const delta_real t14 = (k->c[0] * (t0 - t5));
-        const delta_real t19 = ((t9 * t16) + (t4 * t14));
-        const delta_real t13 = (t8 - t7);
-        const delta_real t20 = ((t14 * t10) - (t13 * t16));
-        const delta_real t24 = (((t19 * t19) + (t20 * t20)) + t23);
-        const delta_real gram_z = (t23 * t24);
-        if (!(fabs(gram_z) > k->c[41])) {
-            status = DELTA_ESINGULAR;
+        const delta_real t8 = (t7 * k->c[15]);
+        const delta_real t5 = (k->c[21] - (k->c[0] * t1));
+        const delta_real t10 = (k->c[11] + (t7 * k->c[13]));
+        const delta_real t13 = (t5 - (t3 * k->c[15]));
+        const delta_real t18 = ((t4 * (t8 - t5)) - (t10 * t13));
+        const delta_real t25 = (t18 * t18);
+        const delta_real t14 = (k->c[0] * (t0 - t2));
+        const delta_real t11 = (k->c[0] * (t0 - t6));
+        const delta_real t21 = ((t10 * t14) + (t4 * t11));
+        const delta_real t9 = (t5 - t8);
+        const delta_real t22 = ((t11 * t13) - (t9 * t14));
+        const delta_real t26 = (((t21 * t21) + (t22 * t22)) + t25);
+        const delta_real t12 = (((t9 * t9) + (t10 * t10)) + (t11 * t11));
+        const delta_real t15 = (((t13 * t13) + (t4 * t4)) + (t14 * t14));
+        const delta_real t16 = ((t4 * t12) + (t10 * t15));
+        const delta_real t23 = ((t9 * t15) - (t13 * t12));
+        const delta_real t17 = (-t16);
+        const delta_real t27 = ((t22 * t17) - (t21 * t23));
+        const delta_real t28 = ((t25 * ((t26 * k->c[22]) - ((t16 * t16) + (t23 * t23)))) - (t27 * t27));
+        const delta_real fk_disc = t28;
+        if (!(fk_disc >= 0.0)) {
+            status = DELTA_EUNREACHABLE;
         } else {
-            const delta_real t12 = (0.5 / t11);
-            const delta_real t15 = (((t13 * t13) + (t9 * t9)) + (t14 * t14));
-            const delta_real t17 = (((t10 * t10) + (t4 * t4)) + (t16 * t16));
-            const delta_real t18 = (t12 * (-((t4 * t15) + (t9 * t17))));
-            const delta_real t21 = (t12 * ((t13 * t17) - (t10 * t15)));
-            const delta_real t22 = ((t19 * t18) + (t20 * t21));
-            const delta_real t25 = ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k->c[18])));
-            const delta_real fk_disc = t25;
-            if (!(fk_disc >= 0.0)) {
-                status = DELTA_EUNREACHABLE;
+            const delta_real gram_z = (t25 * t26);
+            if (!(fabs(gram_z) > k->c[42])) {
+                status = DELTA_ESINGULAR;
             } else {
-                const delta_real t26 = (delta_sign(t11) * sqrt(t25));
-                const delta_real det_phi_x = (-t26);
-                if (!(fabs(det_phi_x) > k->c[40])) {
+                const delta_real t19 = (0.5 / t18);
+                const delta_real t29 = sqrt(t28);
+                const delta_real t30 = (t19 * t29);
+                const delta_real det_phi_x = (-t30);
+                if (!(fabs(det_phi_x) > k->c[41])) {
                     status = DELTA_ESINGULAR;
                 } else {
-                    const delta_real t27 = ((t22 + t26) * (1.0 / t24));
-                    const delta_real t28 = (t19 * t27);
-                    const delta_real t29 = (t18 - t28);
-                    const delta_real t30 = (t11 * t27);
-                    const delta_real t31 = ((t0 * t29) - (t1 * t30));
-                    const delta_real t32 = (t21 - (t20 * t27));
-                    const delta_real t33 = ((t4 * (t28 - t18)) - (t10 * t32));
-                    const delta_real t34 = ((t13 * t32) - (t9 * t29));
-                    const delta_real t35 = ((t11 - t33) - t34);
-                    const delta_real t36 = (t26 * (1.0 / t25));
-                    const delta_real t37 = (k->c[0] * t36);
-                    const delta_real t38 = (t31 * t37);
-                    const delta_real t39 = (t36 * (k->c[16] * (t35 * t38)));
-                    const delta_real t40 = ((t10 * t30) + (t16 * t29));
-                    const delta_real t41 = ((t14 * t29) + (t13 * t30));
-                    const delta_real t42 = ((t20 + t40) - t41);
-                    const delta_real t43 = (t36 * (k->c[16] * (t42 * t38)));
-                    const delta_real t44 = ((t16 * t32) - (t4 * t30));
-                    const delta_real t45 = ((t9 * t30) + (t14 * t32));
-                    const delta_real t46 = ((t19 - t44) + t45);
-                    const delta_real t47 = (t36 * (k->c[16] * (t46 * t38)));
-                    const delta_real t48 = ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
-                    const delta_real t49 = (t48 * (k->c[0] * (((t33 * t39) - (t40 * t43)) + (t44 * t47))));
-                    const delta_real t50 = ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
-                    const delta_real t51 = (t50 * (k->c[0] * (((t34 * t39) + (t41 * t43)) - (t45 * t47))));
-                    const delta_real t52 = (t48 * t37);
-                    const delta_real t53 = (t36 * (k->c[16] * (t33 * t52)));
-                    const delta_real t54 = (-t40);
-                    const delta_real t55 = (t36 * (k->c[16] * (t54 * t52)));
-                    const delta_real t56 = (t36 * (k->c[16] * (t44 * t52)));
-                    const delta_real t57 = (t50 * (k->c[0] * (((t34 * t53) + (t41 * t55)) - (t45 * t56))));
-                    const delta_real t58 = (t50 * t37);
-                    const delta_real t59 = (-t45);
-                    const delta_real a11 = (k->c[7] + (t31 * (k->c[0] * (((t35 * t39) + (t42 * t43)) + (t46 * t47)))));
-                    const delta_real a12 = t49;
-                    const delta_real a13 = t51;
-                    const delta_real a21 = t49;
-                    const delta_real a22 = (k->c[7] + (t48 * (k->c[0] * (((t33 * t53) + (t54 * t55)) + (t44 * t56)))));
-                    const delta_real a23 = t57;
-                    const delta_real a31 = t51;
-                    const delta_real a32 = t57;
-                    const delta_real a33 = (k->c[7] + (t50 * (k->c[0] * (((t34 * (t36 * (k->c[16] * (t34 * t58)))) + (t41 * (t36 * (k->c[16] * (t41 * t58))))) + (t59 * (t36 * (k->c[16] * (t59 * t58))))))));
+                    const delta_real t20 = (t17 * t19);
+                    const delta_real t24 = (t23 * t19);
+                    const delta_real t31 = ((((t21 * t20) + (t22 * t24)) + t30) * (1.0 / t26));
+                    const delta_real t32 = (t21 * t31);
+                    const delta_real t33 = (t20 - t32);
+                    const delta_real t34 = (t18 * t31);
+                    const delta_real t35 = ((t0 * t33) - (t1 * t34));
+                    const delta_real t36 = (t24 - (t22 * t31));
+                    const delta_real t37 = ((t4 * (t32 - t20)) - (t13 * t36));
+                    const delta_real t38 = ((t9 * t36) - (t10 * t33));
+                    const delta_real t39 = ((t18 - t37) - t38);
+                    const delta_real t40 = ((t29 * (1.0 / t28)) * (t18 + t18));
+                    const delta_real t41 = (k->c[0] * t40);
+                    const delta_real t42 = (t35 * t41);
+                    const delta_real t43 = (t40 * (k->c[16] * (t39 * t42)));
+                    const delta_real t44 = ((t13 * t34) + (t14 * t33));
+                    const delta_real t45 = ((t11 * t33) + (t9 * t34));
+                    const delta_real t46 = ((t22 + t44) - t45);
+                    const delta_real t47 = (t40 * (k->c[16] * (t46 * t42)));
+                    const delta_real t48 = ((t14 * t36) - (t4 * t34));
+                    const delta_real t49 = ((t10 * t34) + (t11 * t36));
+                    const delta_real t50 = ((t21 - t48) + t49);
+                    const delta_real t51 = (t40 * (k->c[16] * (t50 * t42)));
+                    const delta_real t52 = ((t6 * ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t33 - t9)))) - (t7 * (t34 + t11)));
+                    const delta_real t53 = (t52 * (k->c[0] * (((t37 * t43) - (t44 * t47)) + (t48 * t51))));
+                    const delta_real t54 = ((t2 * (((-0.5) * (t33 - t13)) - (0.8660254037844386 * (t4 + t36)))) - (t3 * (t34 + t14)));
+                    const delta_real t55 = (t54 * (k->c[0] * (((t38 * t43) + (t45 * t47)) - (t49 * t51))));
+                    const delta_real t56 = (t52 * t41);
+                    const delta_real t57 = (t40 * (k->c[16] * (t37 * t56)));
+                    const delta_real t58 = (-t44);
+                    const delta_real t59 = (t40 * (k->c[16] * (t58 * t56)));
+                    const delta_real t60 = (t40 * (k->c[16] * (t48 * t56)));
+                    const delta_real t61 = (t54 * (k->c[0] * (((t38 * t57) + (t45 * t59)) - (t49 * t60))));
+                    const delta_real t62 = (t54 * t41);
+                    const delta_real t63 = (-t49);
+                    const delta_real a11 = (k->c[7] + (t35 * (k->c[0] * (((t39 * t43) + (t46 * t47)) + (t50 * t51)))));
+                    const delta_real a12 = t53;
+                    const delta_real a13 = t55;
+                    const delta_real a21 = t53;
+                    const delta_real a22 = (k->c[7] + (t52 * (k->c[0] * (((t37 * t57) + (t58 * t59)) + (t48 * t60)))));
+                    const delta_real a23 = t61;
+                    const delta_real a31 = t55;
+                    const delta_real a32 = t61;
+                    const delta_real a33 = (k->c[7] + (t54 * (k->c[0] * (((t38 * (t40 * (k->c[16] * (t38 * t62)))) + (t45 * (t40 * (k->c[16] * (t45 * t62))))) + (t63 * (t40 * (k->c[16] * (t63 * t62))))))));
                     if (!(isfinite(a11) && isfinite(a12) && isfinite(a13) && isfinite(a21) && isfinite(a22) && isfinite(a23) && isfinite(a31) && isfinite(a32) && isfinite(a33))) {
                         status = DELTA_EINVAL;
                     } else {
@@ -1240,53 +1261,57 @@ int delta_s_energy_joint(const delta_s_coeffs *k,
         const delta_real t14 = (k->c[11] + (t3 * k->c[13]));
         const delta_real t8 = (t5 - (t7 * k->c[15]));
         const delta_real t15 = ((t13 * (t9 - t5)) - (t14 * t8));
-        const delta_real t23 = (t15 * t15);
+        const delta_real t25 = (t15 * t15);
         const delta_real t11 = (k->c[0] * (t0 - t6));
         const delta_real t4 = (k->c[0] * (t0 - t2));
         const delta_real t16 = ((t14 * t11) + (t13 * t4));
         const delta_real t10 = (t5 - t9);
         const delta_real t12 = ((t4 * t8) - (t10 * t11));
-        const delta_real t24 = (((t16 * t16) + (t12 * t12)) + t23);
-        const delta_real gram_z = (t23 * t24);
-        if (!(fabs(gram_z) > k->c[41])) {
-            status = DELTA_ESINGULAR;
+        const delta_real t26 = (((t16 * t16) + (t12 * t12)) + t25);
+        const delta_real t17 = (((t10 * t10) + (t14 * t14)) + (t4 * t4));
+        const delta_real t18 = (((t8 * t8) + (t13 * t13)) + (t11 * t11));
+        const delta_real t19 = ((t13 * t17) + (t14 * t18));
+        const delta_real t23 = ((t10 * t18) - (t8 * t17));
+        const delta_real t20 = (-t19);
+        const delta_real t27 = ((t12 * t20) - (t16 * t23));
+        const delta_real t28 = ((t25 * ((t26 * k->c[22]) - ((t19 * t19) + (t23 * t23)))) - (t27 * t27));
+        const delta_real fk_disc = t28;
+        if (!(fk_disc >= 0.0)) {
+            status = DELTA_EUNREACHABLE;
         } else {
-            const delta_real t17 = (0.5 / t15);
-            const delta_real t18 = (((t10 * t10) + (t14 * t14)) + (t4 * t4));
-            const delta_real t19 = (((t8 * t8) + (t13 * t13)) + (t11 * t11));
-            const delta_real t20 = (t17 * (-((t13 * t18) + (t14 * t19))));
-            const delta_real t21 = (t17 * ((t10 * t19) - (t8 * t18)));
-            const delta_real t22 = ((t16 * t20) + (t12 * t21));
-            const delta_real t25 = ((t22 * t22) - (t24 * (((t20 * t20) + (t21 * t21)) - k->c[18])));
-            const delta_real fk_disc = t25;
-            if (!(fk_disc >= 0.0)) {
-                status = DELTA_EUNREACHABLE;
+            const delta_real gram_z = (t25 * t26);
+            if (!(fabs(gram_z) > k->c[42])) {
+                status = DELTA_ESINGULAR;
             } else {
-                const delta_real t26 = (delta_sign(t15) * sqrt(t25));
-                const delta_real det_phi_x = (-t26);
-                if (!(fabs(det_phi_x) > k->c[40])) {
+                const delta_real t21 = (0.5 / t15);
+                const delta_real t29 = sqrt(t28);
+                const delta_real t30 = (t21 * t29);
+                const delta_real det_phi_x = (-t30);
+                if (!(fabs(det_phi_x) > k->c[41])) {
                     status = DELTA_ESINGULAR;
                 } else {
-                    const delta_real t27 = ((t22 + t26) * (1.0 / t24));
-                    const delta_real t28 = (t15 * t27);
-                    const delta_real t29 = (t16 * t27);
-                    const delta_real t30 = (t20 - t29);
-                    const delta_real t31 = ((t8 * t28) + (t11 * t30));
-                    const delta_real t32 = ((t4 * t30) + (t10 * t28));
-                    const delta_real t33 = (k->c[0] * (t26 * (1.0 / t25)));
-                    const delta_real t34 = (thd[0] * (((t0 * t30) - (t1 * t28)) * t33));
-                    const delta_real t35 = (t21 - (t12 * t27));
-                    const delta_real t36 = (thd[1] * (((t2 * ((0.8660254037844386 * (t35 - t14)) - (0.5 * (t30 - t10)))) - (t3 * (t28 + t4))) * t33));
-                    const delta_real t37 = (thd[2] * (((t6 * (((-0.5) * (t30 - t8)) - (0.8660254037844386 * (t13 + t35)))) - (t7 * (t28 + t11))) * t33));
-                    const delta_real t38 = (((((t12 + t31) - t32) * t34) - (t31 * t36)) + (t32 * t37));
-                    const delta_real t39 = ((t11 * t35) - (t13 * t28));
-                    const delta_real t40 = ((t14 * t28) + (t4 * t35));
-                    const delta_real t41 = (((((t16 - t39) + t40) * t34) + (t39 * t36)) - (t40 * t37));
-                    const delta_real t42 = ((t13 * (t29 - t20)) - (t8 * t35));
-                    const delta_real t43 = ((t10 * t35) - (t14 * t30));
-                    const delta_real t44 = (((((t15 - t42) - t43) * t34) + (t42 * t36)) + (t43 * t37));
-                    const delta_real kinetic = (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k->c[32]) + (k->c[33] * (((t38 * t38) + (t41 * t41)) + (t44 * t44))));
-                    const delta_real potential = (k->c[31] * ((k->c[16] * ((k->c[23] * t0) - t28)) - (((t0 + t2) + t6) * k->c[34])));
+                    const delta_real t22 = (t20 * t21);
+                    const delta_real t24 = (t23 * t21);
+                    const delta_real t31 = ((((t16 * t22) + (t12 * t24)) + t30) * (1.0 / t26));
+                    const delta_real t32 = (t15 * t31);
+                    const delta_real t33 = (t16 * t31);
+                    const delta_real t34 = (t22 - t33);
+                    const delta_real t35 = ((t8 * t32) + (t11 * t34));
+                    const delta_real t36 = ((t4 * t34) + (t10 * t32));
+                    const delta_real t37 = (k->c[0] * ((t29 * (1.0 / t28)) * (t15 + t15)));
+                    const delta_real t38 = (thd[0] * (((t0 * t34) - (t1 * t32)) * t37));
+                    const delta_real t39 = (t24 - (t12 * t31));
+                    const delta_real t40 = (thd[1] * (((t2 * ((0.8660254037844386 * (t39 - t14)) - (0.5 * (t34 - t10)))) - (t3 * (t32 + t4))) * t37));
+                    const delta_real t41 = (thd[2] * (((t6 * (((-0.5) * (t34 - t8)) - (0.8660254037844386 * (t13 + t39)))) - (t7 * (t32 + t11))) * t37));
+                    const delta_real t42 = (((((t12 + t35) - t36) * t38) - (t35 * t40)) + (t36 * t41));
+                    const delta_real t43 = ((t11 * t39) - (t13 * t32));
+                    const delta_real t44 = ((t14 * t32) + (t4 * t39));
+                    const delta_real t45 = (((((t16 - t43) + t44) * t38) + (t43 * t40)) - (t44 * t41));
+                    const delta_real t46 = ((t13 * (t33 - t22)) - (t8 * t39));
+                    const delta_real t47 = ((t10 * t39) - (t14 * t34));
+                    const delta_real t48 = (((((t15 - t46) - t47) * t38) + (t46 * t40)) + (t47 * t41));
+                    const delta_real kinetic = (((((thd[0] * thd[0]) + (thd[1] * thd[1])) + (thd[2] * thd[2])) * k->c[33]) + (k->c[34] * (((t42 * t42) + (t45 * t45)) + (t48 * t48))));
+                    const delta_real potential = (k->c[32] * ((k->c[16] * ((k->c[24] * t0) - t32)) - (((t0 + t2) + t6) * k->c[35])));
                     if (!(isfinite(kinetic) && isfinite(potential))) {
                         status = DELTA_EINVAL;
                     } else {
@@ -1323,91 +1348,95 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
         const delta_real t9 = (k->c[11] + (t4 * k->c[13]));
         const delta_real t10 = (t8 - (t1 * k->c[15]));
         const delta_real t11 = ((t2 * (t5 - t8)) - (t9 * t10));
-        const delta_real t23 = (t11 * t11);
+        const delta_real t25 = (t11 * t11);
         const delta_real t12 = (k->c[0] * (t6 - t0));
         const delta_real t13 = (k->c[0] * (t6 - t3));
         const delta_real t14 = ((t9 * t12) + (t2 * t13));
-        const delta_real t16 = (t8 - t5);
-        const delta_real t20 = ((t13 * t10) - (t16 * t12));
-        const delta_real t24 = (((t14 * t14) + (t20 * t20)) + t23);
-        const delta_real gram_z = (t23 * t24);
-        if (!(fabs(gram_z) > k->c[41])) {
-            status = DELTA_ESINGULAR;
+        const delta_real t15 = (t8 - t5);
+        const delta_real t22 = ((t13 * t10) - (t15 * t12));
+        const delta_real t26 = (((t14 * t14) + (t22 * t22)) + t25);
+        const delta_real t16 = (((t15 * t15) + (t9 * t9)) + (t13 * t13));
+        const delta_real t17 = (((t10 * t10) + (t2 * t2)) + (t12 * t12));
+        const delta_real t18 = ((t2 * t16) + (t9 * t17));
+        const delta_real t23 = ((t15 * t17) - (t10 * t16));
+        const delta_real t19 = (-t18);
+        const delta_real t27 = ((t22 * t19) - (t14 * t23));
+        const delta_real t28 = ((t25 * ((t26 * k->c[22]) - ((t18 * t18) + (t23 * t23)))) - (t27 * t27));
+        const delta_real fk_disc = t28;
+        if (!(fk_disc >= 0.0)) {
+            status = DELTA_EUNREACHABLE;
         } else {
-            const delta_real t15 = (0.5 / t11);
-            const delta_real t17 = (((t16 * t16) + (t9 * t9)) + (t13 * t13));
-            const delta_real t18 = (((t10 * t10) + (t2 * t2)) + (t12 * t12));
-            const delta_real t19 = (t15 * (-((t2 * t17) + (t9 * t18))));
-            const delta_real t21 = (t15 * ((t16 * t18) - (t10 * t17)));
-            const delta_real t22 = ((t14 * t19) + (t20 * t21));
-            const delta_real t25 = ((t22 * t22) - (t24 * (((t19 * t19) + (t21 * t21)) - k->c[18])));
-            const delta_real fk_disc = t25;
-            if (!(fk_disc >= 0.0)) {
-                status = DELTA_EUNREACHABLE;
+            const delta_real gram_z = (t25 * t26);
+            if (!(fabs(gram_z) > k->c[42])) {
+                status = DELTA_ESINGULAR;
             } else {
-                const delta_real t26 = (delta_sign(t11) * sqrt(t25));
-                const delta_real det_phi_x = (-t26);
-                if (!(fabs(det_phi_x) > k->c[40])) {
+                const delta_real t20 = (0.5 / t11);
+                const delta_real t29 = sqrt(t28);
+                const delta_real t30 = (t20 * t29);
+                const delta_real det_phi_x = (-t30);
+                if (!(fabs(det_phi_x) > k->c[41])) {
                     status = DELTA_ESINGULAR;
                 } else {
-                    const delta_real t27 = ((t22 + t26) * (1.0 / t24));
-                    const delta_real t28 = (t14 * t27);
-                    const delta_real t29 = (t21 - (t20 * t27));
-                    const delta_real t30 = ((t2 * (t28 - t19)) - (t10 * t29));
-                    const delta_real t31 = (t19 - t28);
-                    const delta_real t32 = ((t16 * t29) - (t9 * t31));
-                    const delta_real t33 = ((t11 - t30) - t32);
-                    const delta_real t34 = (t11 * t27);
-                    const delta_real t35 = ((t6 * t31) - (t7 * t34));
-                    const delta_real t36 = (t26 * (1.0 / t25));
-                    const delta_real t37 = (k->c[0] * t36);
-                    const delta_real t38 = (t35 * t37);
-                    const delta_real t39 = (t33 * t38);
-                    const delta_real t40 = ((t10 * t34) + (t12 * t31));
-                    const delta_real t41 = ((t13 * t31) + (t16 * t34));
-                    const delta_real t42 = ((t20 + t40) - t41);
-                    const delta_real t43 = (thd[0] * t38);
-                    const delta_real t44 = ((0.8660254037844386 * (t29 - t9)) - (0.5 * (t31 - t16)));
-                    const delta_real t45 = (t34 + t13);
-                    const delta_real t46 = ((t3 * t44) - (t4 * t45));
-                    const delta_real t47 = (t46 * t37);
-                    const delta_real t48 = (thd[1] * t47);
-                    const delta_real t49 = (((-0.5) * (t31 - t10)) - (0.8660254037844386 * (t2 + t29)));
-                    const delta_real t50 = (t34 + t12);
-                    const delta_real t51 = ((t0 * t49) - (t1 * t50));
-                    const delta_real t52 = (t51 * t37);
-                    const delta_real t53 = (thd[2] * t52);
-                    const delta_real t54 = (((t42 * t43) - (t40 * t48)) + (t41 * t53));
-                    const delta_real t55 = ((t12 * t29) - (t2 * t34));
-                    const delta_real t56 = ((t9 * t34) + (t13 * t29));
-                    const delta_real t57 = ((t14 - t55) + t56);
-                    const delta_real t58 = (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-                    const delta_real t59 = (((t33 * t43) + (t30 * t48)) + (t32 * t53));
-                    const delta_real t60 = (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-                    const delta_real t61 = (t60 + (k->c[0] * ((thd[0] * ((2.0 * ((t7 * t59) + (t6 * t58))) + (thd[0] * ((k->c[0] + (t7 * t31)) + (t6 * t34))))) + (thdd[0] * t35))));
-                    const delta_real t62 = (0.8660254037844386 * t54);
-                    const delta_real t63 = (0.5 * t58);
-                    const delta_real t64 = (t60 + (k->c[0] * ((thd[1] * ((2.0 * ((t4 * t59) + (t3 * (t62 - t63)))) + (thd[1] * ((k->c[0] + (t4 * t44)) + (t3 * t45))))) + (thdd[1] * t46))));
-                    const delta_real t65 = (t60 + (k->c[0] * ((thd[2] * ((2.0 * ((t1 * t59) - (t0 * (t63 + t62)))) + (thd[2] * ((k->c[0] + (t1 * t49)) + (t0 * t50))))) + (thdd[2] * t51))));
-                    const delta_real t66 = (t36 * (((t33 * t61) + (t30 * t64)) + (t32 * t65)));
-                    const delta_real t67 = (t36 * (((t42 * t61) - (t40 * t64)) + (t41 * t65)));
-                    const delta_real t68 = (t36 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-                    const delta_real t69 = ((k->c[31] * t39) + (0.5 * (2.0 * (((t66 * t39) + (t67 * (t42 * t38))) + (t68 * (t57 * t38))))));
-                    const delta_real t70 = (t7 * k->c[36]);
-                    const delta_real t71 = (t30 * t47);
-                    const delta_real t72 = ((k->c[31] * t71) + (0.5 * (2.0 * (((t66 * t71) + (t67 * ((-t40) * t47))) + (t68 * (t55 * t47))))));
-                    const delta_real t73 = (t4 * k->c[36]);
-                    const delta_real t74 = (t32 * t52);
-                    const delta_real t75 = ((k->c[31] * t74) + (0.5 * (2.0 * (((t66 * t74) + (t67 * (t41 * t52))) + (-(t68 * (t56 * t52)))))));
-                    const delta_real t76 = (t1 * k->c[36]);
-                    const delta_real y1_1 = t69;
-                    const delta_real y1_2 = t69;
-                    const delta_real y1_3 = ((thdd[0] * k->c[35]) - t70);
+                    const delta_real t21 = (t19 * t20);
+                    const delta_real t24 = (t23 * t20);
+                    const delta_real t31 = ((((t14 * t21) + (t22 * t24)) + t30) * (1.0 / t26));
+                    const delta_real t32 = (t14 * t31);
+                    const delta_real t33 = (t24 - (t22 * t31));
+                    const delta_real t34 = ((t2 * (t32 - t21)) - (t10 * t33));
+                    const delta_real t35 = (t21 - t32);
+                    const delta_real t36 = ((t15 * t33) - (t9 * t35));
+                    const delta_real t37 = ((t11 - t34) - t36);
+                    const delta_real t38 = (t11 * t31);
+                    const delta_real t39 = ((t6 * t35) - (t7 * t38));
+                    const delta_real t40 = ((t29 * (1.0 / t28)) * (t11 + t11));
+                    const delta_real t41 = (k->c[0] * t40);
+                    const delta_real t42 = (t39 * t41);
+                    const delta_real t43 = (t37 * t42);
+                    const delta_real t44 = ((t10 * t38) + (t12 * t35));
+                    const delta_real t45 = ((t13 * t35) + (t15 * t38));
+                    const delta_real t46 = ((t22 + t44) - t45);
+                    const delta_real t47 = (thd[0] * t42);
+                    const delta_real t48 = ((0.8660254037844386 * (t33 - t9)) - (0.5 * (t35 - t15)));
+                    const delta_real t49 = (t38 + t13);
+                    const delta_real t50 = ((t3 * t48) - (t4 * t49));
+                    const delta_real t51 = (t50 * t41);
+                    const delta_real t52 = (thd[1] * t51);
+                    const delta_real t53 = (((-0.5) * (t35 - t10)) - (0.8660254037844386 * (t2 + t33)));
+                    const delta_real t54 = (t38 + t12);
+                    const delta_real t55 = ((t0 * t53) - (t1 * t54));
+                    const delta_real t56 = (t55 * t41);
+                    const delta_real t57 = (thd[2] * t56);
+                    const delta_real t58 = (((t46 * t47) - (t44 * t52)) + (t45 * t57));
+                    const delta_real t59 = ((t12 * t33) - (t2 * t38));
+                    const delta_real t60 = ((t9 * t38) + (t13 * t33));
+                    const delta_real t61 = ((t14 - t59) + t60);
+                    const delta_real t62 = (((t61 * t47) + (t59 * t52)) - (t60 * t57));
+                    const delta_real t63 = (((t37 * t47) + (t34 * t52)) + (t36 * t57));
+                    const delta_real t64 = (((t58 * t58) + (t62 * t62)) + (t63 * t63));
+                    const delta_real t65 = (t64 + (k->c[0] * ((thd[0] * ((2.0 * ((t7 * t63) + (t6 * t62))) + (thd[0] * ((k->c[0] + (t7 * t35)) + (t6 * t38))))) + (thdd[0] * t39))));
+                    const delta_real t66 = (0.8660254037844386 * t58);
+                    const delta_real t67 = (0.5 * t62);
+                    const delta_real t68 = (t64 + (k->c[0] * ((thd[1] * ((2.0 * ((t4 * t63) + (t3 * (t66 - t67)))) + (thd[1] * ((k->c[0] + (t4 * t48)) + (t3 * t49))))) + (thdd[1] * t50))));
+                    const delta_real t69 = (t64 + (k->c[0] * ((thd[2] * ((2.0 * ((t1 * t63) - (t0 * (t67 + t66)))) + (thd[2] * ((k->c[0] + (t1 * t53)) + (t0 * t54))))) + (thdd[2] * t55))));
+                    const delta_real t70 = (t40 * (((t37 * t65) + (t34 * t68)) + (t36 * t69)));
+                    const delta_real t71 = (t40 * (((t46 * t65) - (t44 * t68)) + (t45 * t69)));
+                    const delta_real t72 = (t40 * (((t61 * t65) + (t59 * t68)) - (t60 * t69)));
+                    const delta_real t73 = ((k->c[32] * t43) + (0.5 * (2.0 * (((t70 * t43) + (t71 * (t46 * t42))) + (t72 * (t61 * t42))))));
+                    const delta_real t74 = (t7 * k->c[37]);
+                    const delta_real t75 = (t34 * t51);
+                    const delta_real t76 = ((k->c[32] * t75) + (0.5 * (2.0 * (((t70 * t75) + (t71 * ((-t44) * t51))) + (t72 * (t59 * t51))))));
+                    const delta_real t77 = (t4 * k->c[37]);
+                    const delta_real t78 = (t36 * t56);
+                    const delta_real t79 = ((k->c[32] * t78) + (0.5 * (2.0 * (((t70 * t78) + (t71 * (t45 * t56))) + (-(t72 * (t60 * t56)))))));
+                    const delta_real t80 = (t1 * k->c[37]);
+                    const delta_real y1_1 = t73;
+                    const delta_real y1_2 = t73;
+                    const delta_real y1_3 = ((thdd[0] * k->c[36]) - t74);
                     const delta_real y1_4 = 0.0;
                     const delta_real y1_5 = 0.0;
                     const delta_real y1_6 = 0.0;
                     const delta_real y1_7 = 0.0;
-                    const delta_real y1_8 = (((thdd[0] * k->c[37]) - t70) + (1.5 * t69));
+                    const delta_real y1_8 = (((thdd[0] * k->c[38]) - t74) + (1.5 * t73));
                     const delta_real y1_9 = 0.0;
                     const delta_real y1_10 = 0.0;
                     const delta_real y1_11 = 0.0;
@@ -1417,14 +1446,14 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
                     const delta_real y1_15 = delta_sign(thd[0]);
                     const delta_real y1_16 = 0.0;
                     const delta_real y1_17 = 0.0;
-                    const delta_real y2_1 = t72;
-                    const delta_real y2_2 = t72;
-                    const delta_real y2_3 = ((thdd[1] * k->c[35]) - t73);
+                    const delta_real y2_1 = t76;
+                    const delta_real y2_2 = t76;
+                    const delta_real y2_3 = ((thdd[1] * k->c[36]) - t77);
                     const delta_real y2_4 = 0.0;
                     const delta_real y2_5 = 0.0;
                     const delta_real y2_6 = 0.0;
                     const delta_real y2_7 = 0.0;
-                    const delta_real y2_8 = (((thdd[1] * k->c[37]) - t73) + (1.5 * t72));
+                    const delta_real y2_8 = (((thdd[1] * k->c[38]) - t77) + (1.5 * t76));
                     const delta_real y2_9 = 0.0;
                     const delta_real y2_10 = 0.0;
                     const delta_real y2_11 = 0.0;
@@ -1434,14 +1463,14 @@ int delta_s_regressor_joint(const delta_s_coeffs *k,
                     const delta_real y2_15 = 0.0;
                     const delta_real y2_16 = delta_sign(thd[1]);
                     const delta_real y2_17 = 0.0;
-                    const delta_real y3_1 = t75;
-                    const delta_real y3_2 = t75;
-                    const delta_real y3_3 = ((thdd[2] * k->c[35]) - t76);
+                    const delta_real y3_1 = t79;
+                    const delta_real y3_2 = t79;
+                    const delta_real y3_3 = ((thdd[2] * k->c[36]) - t80);
                     const delta_real y3_4 = 0.0;
                     const delta_real y3_5 = 0.0;
                     const delta_real y3_6 = 0.0;
                     const delta_real y3_7 = 0.0;
-                    const delta_real y3_8 = (((thdd[2] * k->c[37]) - t76) + (1.5 * t75));
+                    const delta_real y3_8 = (((thdd[2] * k->c[38]) - t80) + (1.5 * t79));
                     const delta_real y3_9 = 0.0;
                     const delta_real y3_10 = 0.0;
                     const delta_real y3_11 = 0.0;
@@ -1534,21 +1563,21 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
         const delta_real t12 = (x[0] + (k->c[9] - (t11 * k->c[0])));
         const delta_real t16 = (x[2] + (t10 * k->c[0]));
         const delta_real f1 = ((((x[1] * x[1]) + (t12 * t12)) + (t16 * t16)) - k->c[18]);
-        if (!(fabs(f1) <= k->c[39])) {
+        if (!(fabs(f1) <= k->c[40])) {
             status = DELTA_EINCONSISTENT;
         } else {
             const delta_real t14 = (x[0] + (k->c[14] + (t2 * k->c[15])));
             const delta_real t3 = (x[1] + (k->c[12] - (t2 * k->c[13])));
             const delta_real t7 = (x[2] + (t1 * k->c[0]));
             const delta_real f2 = ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k->c[18]);
-            if (!(fabs(f2) <= k->c[39])) {
+            if (!(fabs(f2) <= k->c[40])) {
                 status = DELTA_EINCONSISTENT;
             } else {
                 const delta_real t13 = (x[0] + (k->c[14] + (t5 * k->c[15])));
                 const delta_real t8 = (x[1] + (k->c[11] + (t5 * k->c[13])));
                 const delta_real t6 = (x[2] + (t4 * k->c[0]));
                 const delta_real f3 = ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k->c[18]);
-                if (!(fabs(f3) <= k->c[39])) {
+                if (!(fabs(f3) <= k->c[40])) {
                     status = DELTA_EINCONSISTENT;
                 } else {
                     const delta_real t9 = ((t3 * t6) - (t7 * t8));
@@ -1556,7 +1585,7 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
                     const delta_real t17 = ((t14 * t8) - (t3 * t13));
                     const delta_real t18 = (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
                     const delta_real det_phi_x = t18;
-                    if (!(fabs(det_phi_x) > k->c[40])) {
+                    if (!(fabs(det_phi_x) > k->c[41])) {
                         status = DELTA_ESINGULAR;
                     } else {
                         const delta_real t0 = (xdd[0] * 2.0);
@@ -1565,26 +1594,26 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
                         const delta_real t21 = (xdd[1] * 2.0);
                         const delta_real t22 = (xdd[2] * 2.0);
                         const delta_real t23 = (t17 * t20);
-                        const delta_real t24 = ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k->c[31] * t23));
-                        const delta_real t25 = (t11 * k->c[36]);
-                        const delta_real t26 = (k->c[38] + (x[0] * k->c[15]));
+                        const delta_real t24 = ((0.5 * (((-(t0 * (t9 * t20))) - (t21 * (t15 * t20))) - (t22 * t23))) - (k->c[32] * t23));
+                        const delta_real t25 = (t11 * k->c[37]);
+                        const delta_real t26 = (k->c[39] + (x[0] * k->c[15]));
                         const delta_real t27 = (x[1] * k->c[13]);
                         const delta_real t28 = (t19 * ((t1 * (t26 - t27)) - (k->c[0] * (x[2] * t2))));
                         const delta_real t29 = (((x[1] * t13) - (t12 * t8)) * t28);
-                        const delta_real t30 = ((k->c[31] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
-                        const delta_real t31 = (t2 * k->c[36]);
+                        const delta_real t30 = ((k->c[32] * t29) + (0.5 * (((t0 * (((t16 * t8) - (x[1] * t6)) * t28)) + (t21 * (((t12 * t6) - (t16 * t13)) * t28))) + (t22 * t29))));
+                        const delta_real t31 = (t2 * k->c[37]);
                         const delta_real t32 = (t19 * ((t4 * (t27 + t26)) - (k->c[0] * (x[2] * t5))));
                         const delta_real t33 = (((t12 * t3) - (x[1] * t14)) * t32);
-                        const delta_real t34 = ((k->c[31] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
-                        const delta_real t35 = (t5 * k->c[36]);
+                        const delta_real t34 = ((k->c[32] * t33) + (0.5 * (((t0 * (((x[1] * t7) - (t16 * t3)) * t32)) + (t21 * (((t16 * t14) - (t12 * t7)) * t32))) + (t22 * t33))));
+                        const delta_real t35 = (t5 * k->c[37]);
                         const delta_real y1_1 = t24;
                         const delta_real y1_2 = t24;
-                        const delta_real y1_3 = ((thdd[0] * k->c[35]) - t25);
+                        const delta_real y1_3 = ((thdd[0] * k->c[36]) - t25);
                         const delta_real y1_4 = 0.0;
                         const delta_real y1_5 = 0.0;
                         const delta_real y1_6 = 0.0;
                         const delta_real y1_7 = 0.0;
-                        const delta_real y1_8 = (((thdd[0] * k->c[37]) - t25) + (1.5 * t24));
+                        const delta_real y1_8 = (((thdd[0] * k->c[38]) - t25) + (1.5 * t24));
                         const delta_real y1_9 = 0.0;
                         const delta_real y1_10 = 0.0;
                         const delta_real y1_11 = 0.0;
@@ -1596,12 +1625,12 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
                         const delta_real y1_17 = 0.0;
                         const delta_real y2_1 = t30;
                         const delta_real y2_2 = t30;
-                        const delta_real y2_3 = ((thdd[1] * k->c[35]) - t31);
+                        const delta_real y2_3 = ((thdd[1] * k->c[36]) - t31);
                         const delta_real y2_4 = 0.0;
                         const delta_real y2_5 = 0.0;
                         const delta_real y2_6 = 0.0;
                         const delta_real y2_7 = 0.0;
-                        const delta_real y2_8 = (((thdd[1] * k->c[37]) - t31) + (1.5 * t30));
+                        const delta_real y2_8 = (((thdd[1] * k->c[38]) - t31) + (1.5 * t30));
                         const delta_real y2_9 = 0.0;
                         const delta_real y2_10 = 0.0;
                         const delta_real y2_11 = 0.0;
@@ -1613,12 +1642,12 @@ int delta_s_regressor_mixed(const delta_s_coeffs *k,
                         const delta_real y2_17 = 0.0;
                         const delta_real y3_1 = t34;
                         const delta_real y3_2 = t34;
-                        const delta_real y3_3 = ((thdd[2] * k->c[35]) - t35);
+                        const delta_real y3_3 = ((thdd[2] * k->c[36]) - t35);
                         const delta_real y3_4 = 0.0;
                         const delta_real y3_5 = 0.0;
                         const delta_real y3_6 = 0.0;
                         const delta_real y3_7 = 0.0;
-                        const delta_real y3_8 = (((thdd[2] * k->c[37]) - t35) + (1.5 * t34));
+                        const delta_real y3_8 = (((thdd[2] * k->c[38]) - t35) + (1.5 * t34));
                         const delta_real y3_9 = 0.0;
                         const delta_real y3_10 = 0.0;
                         const delta_real y3_11 = 0.0;
@@ -1764,18 +1793,18 @@ int delta_s_selftest(void)
                 if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(tau[0], 29.112271692503377, 6.36124932642547e-11);
-                    bad += delta_selftest_far(tau[1], (-63.6124932642547), 6.36124932642547e-11);
-                    bad += delta_selftest_far(tau[2], 11.141919466011185, 6.36124932642547e-11);
-                    bad += delta_selftest_far(cart.x[0], 0.08956569320726915, 1e-12);
-                    bad += delta_selftest_far(cart.x[1], 0.22691890624497912, 1e-12);
-                    bad += delta_selftest_far(cart.x[2], (-0.6193119623376115), 1e-12);
-                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545645, 2.4992707128145763e-12);
-                    bad += delta_selftest_far(cart.xd[1], (-2.4992707128145764), 2.4992707128145763e-12);
-                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323626), 2.4992707128145763e-12);
-                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498178), 5.914931824498178e-11);
-                    bad += delta_selftest_far(cart.xdd[1], 53.580910811139, 5.914931824498178e-11);
-                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213143, 5.914931824498178e-11);
+                    bad += delta_selftest_far(tau[0], 29.11227169250332, 6.361249326425463e-11);
+                    bad += delta_selftest_far(tau[1], (-63.61249326425463), 6.361249326425463e-11);
+                    bad += delta_selftest_far(tau[2], 11.141919466011162, 6.361249326425463e-11);
+                    bad += delta_selftest_far(cart.x[0], 0.08956569320726904, 1e-12);
+                    bad += delta_selftest_far(cart.x[1], 0.226918906244979, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.6193119623376111), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], 0.719117457054564, 2.4992707128145735e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-2.4992707128145737), 2.4992707128145735e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323613), 2.4992707128145735e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.149318244981714), 5.914931824498172e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 53.580910811138935, 5.914931824498172e-11);
+                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213118, 5.914931824498172e-11);
                 }
             }
             { /* tau_joint_ext: a consistent state. */
@@ -1788,18 +1817,18 @@ int delta_s_selftest(void)
                 if (delta_s_tau_joint_ext(&k, th, thd, thdd, h_ext, tau, &cart) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(tau[0], 31.937637458512192, 3.553668085300983e-11);
+                    bad += delta_selftest_far(tau[0], 31.9376374585122, 3.553668085300983e-11);
                     bad += delta_selftest_far(tau[1], 35.53668085300983, 3.553668085300983e-11);
-                    bad += delta_selftest_far(tau[2], 2.9025504049779194, 3.553668085300983e-11);
+                    bad += delta_selftest_far(tau[2], 2.9025504049779247, 3.553668085300983e-11);
                     bad += delta_selftest_far(cart.x[0], 0.23682929285588272, 1e-12);
-                    bad += delta_selftest_far(cart.x[1], (-0.11988382146826305), 1e-12);
-                    bad += delta_selftest_far(cart.x[2], (-0.9555684690700987), 1e-12);
-                    bad += delta_selftest_far(cart.xd[0], (-2.1235384326338678), 2.8758338748279623e-12);
+                    bad += delta_selftest_far(cart.x[1], (-0.11988382146826304), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.9555684690700986), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.1235384326338673), 2.8758338748279623e-12);
                     bad += delta_selftest_far(cart.xd[1], 0.5384762635842977, 2.8758338748279623e-12);
                     bad += delta_selftest_far(cart.xd[2], 2.875833874827962, 2.8758338748279623e-12);
-                    bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.582426908141906e-11);
-                    bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.582426908141906e-11);
-                    bad += delta_selftest_far(cart.xdd[2], (-55.82426908141906), 5.582426908141906e-11);
+                    bad += delta_selftest_far(cart.xdd[0], 6.178341496660643, 5.5824269081419074e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-37.65225324495431), 5.5824269081419074e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-55.824269081419075), 5.5824269081419074e-11);
                 }
             }
             { /* tau_cartesian: a consistent state. */
@@ -1871,18 +1900,18 @@ int delta_s_selftest(void)
                 if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(thdd[0], 19.340559278216322, 4.469740036660175e-11);
-                    bad += delta_selftest_far(thdd[1], 42.03530686264683, 4.469740036660175e-11);
-                    bad += delta_selftest_far(thdd[2], 44.697400366601755, 4.469740036660175e-11);
+                    bad += delta_selftest_far(thdd[0], 19.340559278216332, 4.469740036660178e-11);
+                    bad += delta_selftest_far(thdd[1], 42.03530686264684, 4.469740036660178e-11);
+                    bad += delta_selftest_far(thdd[2], 44.69740036660178, 4.469740036660178e-11);
                     bad += delta_selftest_far(cart.x[0], (-0.18205654938123872), 1e-12);
-                    bad += delta_selftest_far(cart.x[1], (-0.14768747095917778), 1e-12);
-                    bad += delta_selftest_far(cart.x[2], (-0.664457691400681), 1e-12);
-                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485051), 2.7709255200334134e-12);
-                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092944, 2.7709255200334134e-12);
-                    bad += delta_selftest_far(cart.xd[2], (-2.7709255200334133), 2.7709255200334134e-12);
-                    bad += delta_selftest_far(cart.xdd[0], (-16.00997866882672), 3.2000905197257145e-11);
-                    bad += delta_selftest_far(cart.xdd[1], 32.00090519725715, 3.2000905197257145e-11);
-                    bad += delta_selftest_far(cart.xdd[2], (-23.011425596287026), 3.2000905197257145e-11);
+                    bad += delta_selftest_far(cart.x[1], (-0.14768747095917784), 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.6644576914006811), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485053), 2.770925520033413e-12);
+                    bad += delta_selftest_far(cart.xd[1], 2.184873117709294, 2.770925520033413e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.770925520033413), 2.770925520033413e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-16.009978668826715), 3.200090519725714e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 32.00090519725714, 3.200090519725714e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-23.011425596287026), 3.200090519725714e-11);
                 }
             }
             { /* forward_joint_ext: a consistent state. */
@@ -1895,17 +1924,17 @@ int delta_s_selftest(void)
                 if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(thdd[0], (-111.06233149734346), 1.1106233149734346e-10);
-                    bad += delta_selftest_far(thdd[1], 26.59886625766801, 1.1106233149734346e-10);
-                    bad += delta_selftest_far(thdd[2], (-67.98564024544802), 1.1106233149734346e-10);
+                    bad += delta_selftest_far(thdd[0], (-111.06233149734342), 1.1106233149734343e-10);
+                    bad += delta_selftest_far(thdd[1], 26.59886625766806, 1.1106233149734343e-10);
+                    bad += delta_selftest_far(thdd[2], (-67.98564024544804), 1.1106233149734343e-10);
                     bad += delta_selftest_far(cart.x[0], (-0.06866619566467669), 1e-12);
-                    bad += delta_selftest_far(cart.x[1], 0.0016279311448252046, 1e-12);
-                    bad += delta_selftest_far(cart.x[2], (-0.5988457341255894), 1e-12);
-                    bad += delta_selftest_far(cart.xd[0], (-0.9923301222942447), 2.87633269761438e-12);
-                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.87633269761438e-12);
-                    bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
-                    bad += delta_selftest_far(cart.xdd[0], 18.748509354415756, 3.666503848301839e-11);
-                    bad += delta_selftest_far(cart.xdd[1], (-36.1325711167055), 3.666503848301839e-11);
+                    bad += delta_selftest_far(cart.x[1], 0.0016279311448252041, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.5988457341255893), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-0.9923301222942442), 2.8763326976143797e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401908), 2.8763326976143797e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.8763326976143797), 2.8763326976143797e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 18.748509354415734, 3.666503848301839e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-36.132571116705506), 3.666503848301839e-11);
                     bad += delta_selftest_far(cart.xdd[2], (-36.66503848301839), 3.666503848301839e-11);
                 }
             }
@@ -1915,15 +1944,15 @@ int delta_s_selftest(void)
                 if (delta_s_mass_joint(&k, th, mass) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(mass[0], 0.4802343341379759, 1e-12);
-                    bad += delta_selftest_far(mass[1], (-0.19350405081712213), 1e-12);
-                    bad += delta_selftest_far(mass[2], (-0.0982395476913284), 1e-12);
-                    bad += delta_selftest_far(mass[3], (-0.19350405081712213), 1e-12);
+                    bad += delta_selftest_far(mass[0], 0.48023433413797534, 1e-12);
+                    bad += delta_selftest_far(mass[1], (-0.19350405081712196), 1e-12);
+                    bad += delta_selftest_far(mass[2], (-0.09823954769132816), 1e-12);
+                    bad += delta_selftest_far(mass[3], (-0.19350405081712196), 1e-12);
                     bad += delta_selftest_far(mass[4], 0.5461232887032617, 1e-12);
-                    bad += delta_selftest_far(mass[5], (-0.18661163961373653), 1e-12);
-                    bad += delta_selftest_far(mass[6], (-0.0982395476913284), 1e-12);
-                    bad += delta_selftest_far(mass[7], (-0.18661163961373653), 1e-12);
-                    bad += delta_selftest_far(mass[8], 0.4773461799239387, 1e-12);
+                    bad += delta_selftest_far(mass[5], (-0.1866116396137365), 1e-12);
+                    bad += delta_selftest_far(mass[6], (-0.09823954769132816), 1e-12);
+                    bad += delta_selftest_far(mass[7], (-0.1866116396137365), 1e-12);
+                    bad += delta_selftest_far(mass[8], 0.47734617992393846, 1e-12);
                 }
             }
             { /* energy_joint: a consistent state. */
@@ -1933,8 +1962,8 @@ int delta_s_selftest(void)
                 if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(energy[0], 2.014834726758239, 4.803746888322486e-12);
-                    bad += delta_selftest_far(energy[1], (-4.803746888322486), 4.803746888322486e-12);
+                    bad += delta_selftest_far(energy[0], 2.01483472675824, 4.8037468883224896e-12);
+                    bad += delta_selftest_far(energy[1], (-4.80374688832249), 4.8037468883224896e-12);
                 }
             }
             { /* regressor_joint: a consistent state. */
@@ -1945,14 +1974,14 @@ int delta_s_selftest(void)
                 if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(Y[0], 11.421005256294569, 2.1193065500288207e-11);
-                    bad += delta_selftest_far(Y[1], 11.421005256294569, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[0], 11.421005256294565, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[1], 11.421005256294565, 2.1193065500288207e-11);
                     bad += delta_selftest_far(Y[2], 1.435773603259638, 2.1193065500288207e-11);
                     bad += delta_selftest_far(Y[3], 0.0, 2.1193065500288207e-11);
                     bad += delta_selftest_far(Y[4], 0.0, 2.1193065500288207e-11);
                     bad += delta_selftest_far(Y[5], 0.0, 2.1193065500288207e-11);
                     bad += delta_selftest_far(Y[6], 0.0, 2.1193065500288207e-11);
-                    bad += delta_selftest_far(Y[7], 19.829994794095573, 2.1193065500288207e-11);
+                    bad += delta_selftest_far(Y[7], 19.82999479409557, 2.1193065500288207e-11);
                     bad += delta_selftest_far(Y[8], 0.0, 2.1193065500288207e-11);
                     bad += delta_selftest_far(Y[9], 0.0, 2.1193065500288207e-11);
                     bad += delta_selftest_far(Y[10], 0.0, 2.1193065500288207e-11);
@@ -2134,18 +2163,18 @@ int delta_s_selftest(void)
                 if (delta_s_tau_joint(&k, th, thd, thdd, tau, &cart) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(tau[0], 40.63318114983253, 8.097405826796726e-11);
+                    bad += delta_selftest_far(tau[0], 40.63318114983256, 8.097405826796726e-11);
                     bad += delta_selftest_far(tau[1], (-80.97405826796727), 8.097405826796726e-11);
-                    bad += delta_selftest_far(tau[2], 15.787426222535155, 8.097405826796726e-11);
+                    bad += delta_selftest_far(tau[2], 15.787426222535151, 8.097405826796726e-11);
                     bad += delta_selftest_far(cart.x[0], 0.08530066019739913, 1e-12);
                     bad += delta_selftest_far(cart.x[1], 0.21611324404283716, 1e-12);
                     bad += delta_selftest_far(cart.x[2], (-0.571143254155797), 1e-12);
-                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545634, 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xd[0], 0.7191174570545636, 2.499270712814576e-12);
                     bad += delta_selftest_far(cart.xd[1], (-2.499270712814576), 2.499270712814576e-12);
-                    bad += delta_selftest_far(cart.xd[2], (-1.4347323829323617), 2.499270712814576e-12);
-                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498175), 5.914931824498174e-11);
-                    bad += delta_selftest_far(cart.xdd[1], 53.580910811138985, 5.914931824498174e-11);
-                    bad += delta_selftest_far(cart.xdd[2], 25.580246026213135, 5.914931824498174e-11);
+                    bad += delta_selftest_far(cart.xd[2], (-1.434732382932362), 2.499270712814576e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-59.14931824498177), 5.914931824498177e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 53.580910811139006, 5.914931824498177e-11);
+                    bad += delta_selftest_far(cart.xdd[2], 25.58024602621314, 5.914931824498177e-11);
                 }
             }
             { /* tau_joint_ext: a consistent state. */
@@ -2241,18 +2270,18 @@ int delta_s_selftest(void)
                 if (delta_s_forward_joint(&k, th, thd, tau, thdd, &cart) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(thdd[0], 0.5978753445392476, 6.125936963815797e-11);
-                    bad += delta_selftest_far(thdd[1], 61.25936963815798, 6.125936963815797e-11);
-                    bad += delta_selftest_far(thdd[2], 2.6703749180329837, 6.125936963815797e-11);
+                    bad += delta_selftest_far(thdd[0], 0.5978753445392, 6.125936963815791e-11);
+                    bad += delta_selftest_far(thdd[1], 61.259369638157914, 6.125936963815791e-11);
+                    bad += delta_selftest_far(thdd[2], 2.6703749180329193, 6.125936963815791e-11);
                     bad += delta_selftest_far(cart.x[0], (-0.17338718988689372), 1e-12);
                     bad += delta_selftest_far(cart.x[1], (-0.140654734246836), 1e-12);
                     bad += delta_selftest_far(cart.x[2], (-0.6127776487361838), 1e-12);
-                    bad += delta_selftest_far(cart.xd[0], (-2.476007386485054), 2.770925520033414e-12);
-                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092935, 2.770925520033414e-12);
-                    bad += delta_selftest_far(cart.xd[2], (-2.770925520033414), 2.770925520033414e-12);
-                    bad += delta_selftest_far(cart.xdd[0], (-11.021821303985433), 2.392341374642589e-11);
-                    bad += delta_selftest_far(cart.xdd[1], 23.92341374642589, 2.392341374642589e-11);
-                    bad += delta_selftest_far(cart.xdd[2], (-18.016486101658504), 2.392341374642589e-11);
+                    bad += delta_selftest_far(cart.xd[0], (-2.4760073864850534), 2.7709255200334146e-12);
+                    bad += delta_selftest_far(cart.xd[1], 2.1848731177092935, 2.7709255200334146e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.7709255200334146), 2.7709255200334146e-12);
+                    bad += delta_selftest_far(cart.xdd[0], (-11.021821303985444), 2.3923413746425902e-11);
+                    bad += delta_selftest_far(cart.xdd[1], 23.923413746425904, 2.3923413746425902e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-18.0164861016585), 2.3923413746425902e-11);
                 }
             }
             { /* forward_joint_ext: a consistent state. */
@@ -2265,18 +2294,18 @@ int delta_s_selftest(void)
                 if (delta_s_forward_joint_ext(&k, th, thd, tau, h_ext, thdd, &cart) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(thdd[0], (-131.70055319239788), 1.3170055319239787e-10);
-                    bad += delta_selftest_far(thdd[1], (-37.202298822390425), 1.3170055319239787e-10);
-                    bad += delta_selftest_far(thdd[2], (-92.75850632813018), 1.3170055319239787e-10);
+                    bad += delta_selftest_far(thdd[0], (-131.7005531923978), 1.317005531923978e-10);
+                    bad += delta_selftest_far(thdd[1], (-37.2022988223905), 1.317005531923978e-10);
+                    bad += delta_selftest_far(thdd[2], (-92.75850632813015), 1.317005531923978e-10);
                     bad += delta_selftest_far(cart.x[0], (-0.06539637682350186), 1e-12);
-                    bad += delta_selftest_far(cart.x[1], 0.0015504106141194353, 1e-12);
-                    bad += delta_selftest_far(cart.x[2], (-0.5522688436935987), 1e-12);
-                    bad += delta_selftest_far(cart.xd[0], (-0.992330122294242), 2.876332697614379e-12);
-                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401915), 2.876332697614379e-12);
-                    bad += delta_selftest_far(cart.xd[2], (-2.876332697614379), 2.876332697614379e-12);
-                    bad += delta_selftest_far(cart.xdd[0], 13.599103945801106, 3.2198866621628965e-11);
-                    bad += delta_selftest_far(cart.xdd[1], (-28.674553722802663), 3.2198866621628965e-11);
-                    bad += delta_selftest_far(cart.xdd[2], (-32.198866621628966), 3.2198866621628965e-11);
+                    bad += delta_selftest_far(cart.x[1], 0.0015504106141194358, 1e-12);
+                    bad += delta_selftest_far(cart.x[2], (-0.5522688436935989), 1e-12);
+                    bad += delta_selftest_far(cart.xd[0], (-0.9923301222942434), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xd[1], (-0.6901044460401915), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xd[2], (-2.87633269761438), 2.87633269761438e-12);
+                    bad += delta_selftest_far(cart.xdd[0], 13.599103945801115, 3.219886662162897e-11);
+                    bad += delta_selftest_far(cart.xdd[1], (-28.674553722802674), 3.219886662162897e-11);
+                    bad += delta_selftest_far(cart.xdd[2], (-32.19886662162897), 3.219886662162897e-11);
                 }
             }
             { /* mass_joint: a consistent state. */
@@ -2303,7 +2332,7 @@ int delta_s_selftest(void)
                 if (delta_s_energy_joint(&k, th, thd, energy) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(energy[0], 2.9957028664527625, 9.7212001589207e-12);
+                    bad += delta_selftest_far(energy[0], 2.9957028664527616, 9.7212001589207e-12);
                     bad += delta_selftest_far(energy[1], (-9.7212001589207), 9.7212001589207e-12);
                 }
             }
@@ -2315,57 +2344,57 @@ int delta_s_selftest(void)
                 if (delta_s_regressor_joint(&k, th, thd, thdd, Y) != DELTA_OK) {
                     bad += 1;
                 } else {
-                    bad += delta_selftest_far(Y[0], 10.126598711361027, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[1], 10.126598711361027, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[2], 1.7431465287881585, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[3], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[4], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[5], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[6], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[7], 18.2554742674876, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[8], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[9], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[10], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[11], 7.005494799373908, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[12], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[13], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[14], 1.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[15], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[16], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[17], (-3.1480226786156993), 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[18], (-3.1480226786156993), 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[19], (-0.9221675549224011), 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[20], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[21], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[22], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[23], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[24], (-5.32639800709816), 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[25], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[26], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[27], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[28], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[29], 5.910518442145484, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[30], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[31], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[32], 1.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[33], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[34], (-11.164862536962984), 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[35], (-11.164862536962984), 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[36], (-1.6192132347912165), 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[37], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[38], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[39], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[40], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[41], (-18.572057585780986), 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[42], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[43], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[44], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[45], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[46], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[47], 9.113631300706958, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[48], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[49], 0.0, 1.8572057585780984e-11);
-                    bad += delta_selftest_far(Y[50], 1.0, 1.8572057585780984e-11);
+                    bad += delta_selftest_far(Y[0], 10.12659871136101, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[1], 10.12659871136101, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[2], 1.7431465287881585, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[3], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[4], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[5], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[6], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[7], 18.255474267487575, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[8], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[9], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[10], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[11], 7.005494799373908, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[12], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[13], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[14], 1.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[15], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[16], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[17], (-3.1480226786156935), 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[18], (-3.1480226786156935), 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[19], (-0.9221675549224011), 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[20], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[21], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[22], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[23], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[24], (-5.326398007098152), 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[25], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[26], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[27], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[28], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[29], 5.910518442145484, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[30], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[31], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[32], 1.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[33], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[34], (-11.164862536962973), 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[35], (-11.164862536962973), 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[36], (-1.6192132347912165), 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[37], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[38], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[39], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[40], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[41], (-18.57205758578097), 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[42], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[43], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[44], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[45], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[46], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[47], 9.113631300706958, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[48], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[49], 0.0, 1.857205758578097e-11);
+                    bad += delta_selftest_far(Y[50], 1.0, 1.857205758578097e-11);
                 }
             }
             { /* regressor_mixed: a consistent state. */

@@ -5,12 +5,12 @@
 (* The coefficients delta_f_prepare computes from the parameters. *)
 TYPE delta_f_coeffs :
 STRUCT
-    c : ARRAY[0..65] OF LREAL;
+    c : ARRAY[0..66] OF LREAL;
 END_STRUCT
 END_TYPE
 
 (* Validates the parameters and computes the coefficients, once per robot.
-   Returns DELTA_OK, or DELTA_EINVAL for invalid parameters. Prepare: 118 operations. *)
+   Returns DELTA_OK, or DELTA_EINVAL for invalid parameters. Prepare: 119 operations. *)
 FUNCTION delta_f_prepare : INT
 VAR_IN_OUT
     p : delta_params;
@@ -79,44 +79,45 @@ ELSE
     k.c[25] := q19;
     k.c[26] := q13;
     k.c[27] := (q12 * 1.5);
-    k.c[28] := (((((((q20 * q20) * q20) * q20) * q20) * q20) * q20) * q20);
-    k.c[29] := (-p.l1);
-    k.c[30] := q21;
-    k.c[31] := (1.0 / q22);
-    k.c[32] := (q12 * 1.7320508075688772);
-    k.c[33] := ((q21 + (q12 * q12)) - q18);
-    k.c[34] := (p.l2 * q19);
-    k.c[35] := (p.l1 * p.l2);
-    k.c[36] := (q23 + (p.I2 + (p.I1 + (p.l1 * (p.l1 * (p.m2 + (p.m1 + q16)))))));
-    k.c[37] := p.m2;
-    k.c[38] := p.g;
-    k.c[39] := q7;
-    k.c[40] := (0.5 * ((p.I1 + (p.a1 * q7)) + q23));
-    k.c[41] := q16;
-    k.c[42] := (0.5 * q16);
-    k.c[43] := (0.5 * p.m2);
-    k.c[44] := q9;
-    k.c[45] := (p.I2 * 0.5);
-    k.c[46] := q1;
-    k.c[47] := (-p.g);
-    k.c[48] := (p.l1 * p.g);
-    k.c[49] := q0;
-    k.c[50] := q24;
-    k.c[51] := (0.5 * q24);
-    k.c[52] := (2.0 * q24);
-    k.c[53] := (q1 * q14);
-    k.c[54] := (q24 * 1.7320508075688772);
-    k.c[55] := q25;
-    k.c[56] := (q14 * q14);
-    k.c[57] := (q15 * q15);
-    k.c[58] := (q14 * q25);
-    k.c[59] := (p.l1 * q13);
-    k.c[60] := 1.4901161193847656E-8 * k.c[24];
-    k.c[61] := 2.220446049250313E-13 * k.c[25];
-    k.c[62] := 2.220446049250313E-13 * k.c[28];
-    k.c[63] := (-2.220446049250313E-13) * k.c[34];
-    k.c[64] := 2.220446049250313E-13 * k.c[35];
+    k.c[28] := (q18 * 4.0);
+    k.c[29] := (((((((q20 * q20) * q20) * q20) * q20) * q20) * q20) * q20);
+    k.c[30] := (-p.l1);
+    k.c[31] := q21;
+    k.c[32] := (1.0 / q22);
+    k.c[33] := (q12 * 1.7320508075688772);
+    k.c[34] := ((q21 + (q12 * q12)) - q18);
+    k.c[35] := (p.l2 * q19);
+    k.c[36] := (p.l1 * p.l2);
+    k.c[37] := (q23 + (p.I2 + (p.I1 + (p.l1 * (p.l1 * (p.m2 + (p.m1 + q16)))))));
+    k.c[38] := p.m2;
+    k.c[39] := p.g;
+    k.c[40] := q7;
+    k.c[41] := (0.5 * ((p.I1 + (p.a1 * q7)) + q23));
+    k.c[42] := q16;
+    k.c[43] := (0.5 * q16);
+    k.c[44] := (0.5 * p.m2);
+    k.c[45] := q9;
+    k.c[46] := (p.I2 * 0.5);
+    k.c[47] := q1;
+    k.c[48] := (-p.g);
+    k.c[49] := (p.l1 * p.g);
+    k.c[50] := q0;
+    k.c[51] := q24;
+    k.c[52] := (0.5 * q24);
+    k.c[53] := (2.0 * q24);
+    k.c[54] := (q1 * q14);
+    k.c[55] := (q24 * 1.7320508075688772);
+    k.c[56] := q25;
+    k.c[57] := (q14 * q14);
+    k.c[58] := (q15 * q15);
+    k.c[59] := (q14 * q25);
+    k.c[60] := (p.l1 * q13);
+    k.c[61] := 1.4901161193847656E-8 * k.c[24];
+    k.c[62] := 2.220446049250313E-13 * k.c[25];
+    k.c[63] := 2.220446049250313E-13 * k.c[29];
+    k.c[64] := (-2.220446049250313E-13) * k.c[35];
     k.c[65] := 2.220446049250313E-13 * k.c[36];
+    k.c[66] := 2.220446049250313E-13 * k.c[37];
     delta_f_prepare := DELTA_OK;
 END_IF
 END_FUNCTION
@@ -159,21 +160,21 @@ ELSE
     t3 := (x[0] + (k.c[10] - (t1 * k.c[0])));
     t16 := (x[2] + (t0 * k.c[0]));
     v_f1 := ((((x[1] * x[1]) + (t3 * t3)) + (t16 * t16)) - k.c[24]);
-    IF NOT (ABS(v_f1) <= k.c[60]) THEN
+    IF NOT (ABS(v_f1) <= k.c[61]) THEN
         status := DELTA_EINCONSISTENT;
     ELSE
         t14 := (x[0] + (k.c[15] + (t5 * k.c[16])));
         t6 := (x[1] + (k.c[13] - (t5 * k.c[14])));
         t10 := (x[2] + (t4 * k.c[0]));
         v_f2 := ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k.c[24]);
-        IF NOT (ABS(v_f2) <= k.c[60]) THEN
+        IF NOT (ABS(v_f2) <= k.c[61]) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             t13 := (x[0] + (k.c[15] + (t8 * k.c[16])));
             t11 := (x[1] + (k.c[12] + (t8 * k.c[14])));
             t9 := (x[2] + (t7 * k.c[0]));
             v_f3 := ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k.c[24]);
-            IF NOT (ABS(v_f3) <= k.c[60]) THEN
+            IF NOT (ABS(v_f3) <= k.c[61]) THEN
                 status := DELTA_EINCONSISTENT;
             ELSE
                 t12 := ((t6 * t9) - (t10 * t11));
@@ -181,7 +182,7 @@ ELSE
                 t17 := ((t14 * t11) - (t6 * t13));
                 t18 := (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
                 v_det_phi_x := t18;
-                IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                     status := DELTA_ESINGULAR;
                 ELSE
                     t2 := ((xdd[2] * k.c[7]) - k.c[8]);
@@ -255,21 +256,21 @@ ELSE
     t3 := (x[0] + (k.c[10] - (t1 * k.c[0])));
     t16 := (x[2] + (t0 * k.c[0]));
     v_f1 := ((((x[1] * x[1]) + (t3 * t3)) + (t16 * t16)) - k.c[24]);
-    IF NOT (ABS(v_f1) <= k.c[60]) THEN
+    IF NOT (ABS(v_f1) <= k.c[61]) THEN
         status := DELTA_EINCONSISTENT;
     ELSE
         t14 := (x[0] + (k.c[15] + (t5 * k.c[16])));
         t6 := (x[1] + (k.c[13] - (t5 * k.c[14])));
         t10 := (x[2] + (t4 * k.c[0]));
         v_f2 := ((((t14 * t14) + (t6 * t6)) + (t10 * t10)) - k.c[24]);
-        IF NOT (ABS(v_f2) <= k.c[60]) THEN
+        IF NOT (ABS(v_f2) <= k.c[61]) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             t13 := (x[0] + (k.c[15] + (t8 * k.c[16])));
             t11 := (x[1] + (k.c[12] + (t8 * k.c[14])));
             t9 := (x[2] + (t7 * k.c[0]));
             v_f3 := ((((t13 * t13) + (t11 * t11)) + (t9 * t9)) - k.c[24]);
-            IF NOT (ABS(v_f3) <= k.c[60]) THEN
+            IF NOT (ABS(v_f3) <= k.c[61]) THEN
                 status := DELTA_EINCONSISTENT;
             ELSE
                 t12 := ((t6 * t9) - (t10 * t11));
@@ -277,7 +278,7 @@ ELSE
                 t17 := ((t14 * t11) - (t6 * t13));
                 t18 := (((t3 * t12) + (x[1] * t15)) + (t16 * t17));
                 v_det_phi_x := t18;
-                IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                     status := DELTA_ESINGULAR;
                 ELSE
                     t2 := ((xdd[2] * k.c[7]) - k.c[8]);
@@ -313,7 +314,7 @@ delta_f_tau_mixed_ext := status;
 END_FUNCTION
 
 (* M_f (full): tau_joint Torques for a joint-space state (no external force).
-   Operations per evaluation: 315 (input checks 2 more). *)
+   Operations per evaluation: 320 (input checks 2 more). *)
 FUNCTION delta_f_tau_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -339,7 +340,8 @@ VAR
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
-    v_tau1, v_tau2, v_tau3, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
+    t80, t81, t82, t83, v_tau1, v_tau2, v_tau3, v_fk_disc : LREAL;
+    v_gram_z, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -361,88 +363,92 @@ ELSE
     t10 := (k.c[12] + (t6 * k.c[14]));
     t11 := (t9 - (t3 * k.c[16]));
     t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-    t24 := (t12 * t12);
-    t13 := (k.c[0] * (t0 - t2));
-    t14 := (k.c[0] * (t0 - t5));
-    t15 := ((t10 * t13) + (t4 * t14));
+    t13 := (t12 * t12);
+    t14 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t16 := ((t10 * t14) + (t4 * t15));
     t17 := (t9 - t7);
-    t21 := ((t14 * t11) - (t17 * t13));
-    t25 := (((t15 * t15) + (t21 * t21)) + t24);
-    v_gram_z := (t24 * t25);
-    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-        status := DELTA_ESINGULAR;
+    t18 := ((t15 * t11) - (t17 * t14));
+    t19 := (((t16 * t16) + (t18 * t18)) + t13);
+    t20 := (((t17 * t17) + (t10 * t10)) + (t15 * t15));
+    t21 := (((t11 * t11) + (t4 * t4)) + (t14 * t14));
+    t22 := ((t4 * t20) + (t10 * t21));
+    t23 := ((t17 * t21) - (t11 * t20));
+    t24 := (-t22);
+    t25 := ((t18 * t24) - (t16 * t23));
+    t26 := ((t13 * ((t19 * k.c[28]) - ((t22 * t22) + (t23 * t23)))) - (t25 * t25));
+    v_fk_disc := t26;
+    IF NOT (v_fk_disc >= 0.0) THEN
+        status := DELTA_EUNREACHABLE;
     ELSE
-        t16 := (0.5 / t12);
-        t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
-        t22 := (t16 * ((t17 * t19) - (t11 * t18)));
-        t23 := ((t15 * t20) + (t21 * t22));
-        t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
-        v_fk_disc := t26;
-        IF NOT (v_fk_disc >= 0.0) THEN
-            status := DELTA_EUNREACHABLE;
+        v_gram_z := (t13 * t19);
+        IF NOT (ABS(v_gram_z) > k.c[63]) THEN
+            status := DELTA_ESINGULAR;
         ELSE
-            t27 := (delta_sign(t12) * SQRT(t26));
-            v_det_phi_x := (-t27);
-            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+            t29 := (0.5 / t12);
+            t27 := SQRT(t26);
+            t32 := (t29 * t27);
+            v_det_phi_x := (-t32);
+            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                 status := DELTA_ESINGULAR;
             ELSE
-                t28 := (t27 * (1.0 / t26));
-                t29 := ((t23 + t27) * (1.0 / t25));
-                t30 := (t15 * t29);
-                t31 := (t22 - (t21 * t29));
-                t32 := ((t4 * (t30 - t20)) - (t11 * t31));
-                t33 := (t20 - t30);
-                t34 := ((t17 * t31) - (t10 * t33));
-                t35 := ((t12 - t32) - t34);
-                t36 := (t12 * t29);
-                t37 := ((t11 * t36) + (t13 * t33));
-                t38 := ((t14 * t33) + (t17 * t36));
-                t39 := ((t21 + t37) - t38);
-                t40 := ((t0 * t33) - (t1 * t36));
-                t41 := (k.c[0] * t28);
-                t42 := (t40 * t41);
-                t43 := (thd[0] * t42);
-                t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-                t45 := (t36 + t14);
-                t46 := ((t5 * t44) - (t6 * t45));
-                t47 := (t46 * t41);
-                t48 := (thd[1] * t47);
-                t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-                t50 := (t36 + t13);
-                t51 := ((t2 * t49) - (t3 * t50));
-                t52 := (t51 * t41);
-                t53 := (thd[2] * t52);
-                t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-                t55 := ((t13 * t31) - (t4 * t36));
-                t56 := ((t10 * t36) + (t14 * t31));
-                t57 := ((t15 - t55) + t56);
-                t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-                t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-                t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-                t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
-                t62 := (0.8660254037844386 * t54);
-                t63 := (0.5 * t58);
-                t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-                t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-                t66 := (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
-                t67 := ((k.c[7] * t66) - k.c[8]);
-                t68 := (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-                t69 := (thd[0] * thd[0]);
-                t70 := (thdd[1] * t5);
-                t71 := (thd[2] * thd[2]);
-                t72 := ((thdd[2] * t2) + (t3 * t71));
-                t73 := (thd[1] * thd[1]);
-                t74 := (t6 * t73);
-                t75 := ((k.c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k.c[17] * t68) - (((t70 + t72) + t74) * k.c[18])));
-                t76 := (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
-                t77 := ((k.c[17] * t76) - (((t72 - t70) - t74) * k.c[19]));
-                t78 := ((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k.c[17] * t66));
-                t79 := (k.c[21] * t68);
-                v_tau1 := ((((t1 * t67) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-                v_tau2 := ((((t5 * (t79 + (k.c[19] * t76))) + ((thdd[1] * k.c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-                v_tau3 := ((((t2 * (t79 + (k.c[23] * t76))) + ((thdd[2] * k.c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+                t28 := ((t27 * (1.0 / t26)) * (t12 + t12));
+                t30 := (t24 * t29);
+                t31 := (t23 * t29);
+                t33 := ((((t16 * t30) + (t18 * t31)) + t32) * (1.0 / t19));
+                t34 := (t16 * t33);
+                t35 := (t31 - (t18 * t33));
+                t36 := ((t4 * (t34 - t30)) - (t11 * t35));
+                t37 := (t30 - t34);
+                t38 := ((t17 * t35) - (t10 * t37));
+                t39 := ((t12 - t36) - t38);
+                t40 := (t12 * t33);
+                t41 := ((t11 * t40) + (t14 * t37));
+                t42 := ((t15 * t37) + (t17 * t40));
+                t43 := ((t18 + t41) - t42);
+                t44 := ((t0 * t37) - (t1 * t40));
+                t45 := (k.c[0] * t28);
+                t46 := (t44 * t45);
+                t47 := (thd[0] * t46);
+                t48 := ((0.8660254037844386 * (t35 - t10)) - (0.5 * (t37 - t17)));
+                t49 := (t40 + t15);
+                t50 := ((t5 * t48) - (t6 * t49));
+                t51 := (t50 * t45);
+                t52 := (thd[1] * t51);
+                t53 := (((-0.5) * (t37 - t11)) - (0.8660254037844386 * (t4 + t35)));
+                t54 := (t40 + t14);
+                t55 := ((t2 * t53) - (t3 * t54));
+                t56 := (t55 * t45);
+                t57 := (thd[2] * t56);
+                t58 := (((t43 * t47) - (t41 * t52)) + (t42 * t57));
+                t59 := ((t14 * t35) - (t4 * t40));
+                t60 := ((t10 * t40) + (t15 * t35));
+                t61 := ((t16 - t59) + t60);
+                t62 := (((t61 * t47) + (t59 * t52)) - (t60 * t57));
+                t63 := (((t39 * t47) + (t36 * t52)) + (t38 * t57));
+                t64 := (((t58 * t58) + (t62 * t62)) + (t63 * t63));
+                t65 := (t64 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t63) + (t0 * t62))) + (thd[0] * ((k.c[0] + (t1 * t37)) + (t0 * t40))))) + (thdd[0] * t44))));
+                t66 := (0.8660254037844386 * t58);
+                t67 := (0.5 * t62);
+                t68 := (t64 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t63) + (t5 * (t66 - t67)))) + (thd[1] * ((k.c[0] + (t6 * t48)) + (t5 * t49))))) + (thdd[1] * t50))));
+                t69 := (t64 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t63) - (t2 * (t67 + t66)))) + (thd[2] * ((k.c[0] + (t3 * t53)) + (t2 * t54))))) + (thdd[2] * t55))));
+                t70 := (t28 * (((t39 * t65) + (t36 * t68)) + (t38 * t69)));
+                t71 := ((k.c[7] * t70) - k.c[8]);
+                t72 := (t28 * (((t61 * t65) + (t59 * t68)) - (t60 * t69)));
+                t73 := (thd[0] * thd[0]);
+                t74 := (thdd[1] * t5);
+                t75 := (thd[2] * thd[2]);
+                t76 := ((thdd[2] * t2) + (t3 * t75));
+                t77 := (thd[1] * thd[1]);
+                t78 := (t6 * t77);
+                t79 := ((k.c[7] * ((thdd[0] * t0) + (t1 * t73))) + ((k.c[17] * t72) - (((t74 + t76) + t78) * k.c[18])));
+                t80 := (t28 * (((t43 * t65) - (t41 * t68)) + (t42 * t69)));
+                t81 := ((k.c[17] * t80) - (((t76 - t74) - t78) * k.c[19]));
+                t82 := ((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t75))) - (t5 * t77))) - (t0 * t73)))) + (k.c[17] * t70));
+                t83 := (k.c[21] * t72);
+                v_tau1 := ((((t1 * t71) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t72)))) + (t46 * (((t61 * t79) + (t43 * t81)) + (t39 * t82)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+                v_tau2 := ((((t5 * (t83 + (k.c[19] * t80))) + ((thdd[1] * k.c[22]) + (t6 * t71))) + (t51 * (((t59 * t79) - (t41 * t81)) + (t36 * t82)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+                v_tau3 := ((((t2 * (t83 + (k.c[23] * t80))) + ((thdd[2] * k.c[22]) + (t3 * t71))) + (t56 * (((t42 * t81) - (t60 * t79)) + (t38 * t82)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
                 IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
                     status := DELTA_EINVAL;
                 ELSE
@@ -450,15 +456,15 @@ ELSE
                     tau[1] := v_tau2;
                     tau[2] := v_tau3;
                     IF with_state THEN
-                        x_out[0] := ((k.c[26] + t8) + t33);
-                        x_out[1] := t31;
-                        x_out[2] := ((k.c[29] * t0) - t36);
-                        xd_out[0] := t58;
-                        xd_out[1] := t54;
-                        xd_out[2] := t59;
-                        xdd_out[0] := t68;
-                        xdd_out[1] := t76;
-                        xdd_out[2] := t66;
+                        x_out[0] := ((k.c[26] + t8) + t37);
+                        x_out[1] := t35;
+                        x_out[2] := ((k.c[30] * t0) - t40);
+                        xd_out[0] := t62;
+                        xd_out[1] := t58;
+                        xd_out[2] := t63;
+                        xdd_out[0] := t72;
+                        xdd_out[1] := t80;
+                        xdd_out[2] := t70;
                     END_IF
                 END_IF
             END_IF
@@ -469,7 +475,7 @@ delta_f_tau_joint := status;
 END_FUNCTION
 
 (* M_f (full): tau_joint_ext Torques for a joint-space state with an external force h_ext on the platform.
-   Operations per evaluation: 318 (input checks 2 more). *)
+   Operations per evaluation: 323 (input checks 2 more). *)
 FUNCTION delta_f_tau_joint_ext : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -496,7 +502,8 @@ VAR
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
-    v_tau1, v_tau2, v_tau3, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
+    t80, t81, t82, t83, v_tau1, v_tau2, v_tau3, v_fk_disc : LREAL;
+    v_gram_z, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -518,88 +525,92 @@ ELSE
     t10 := (k.c[12] + (t6 * k.c[14]));
     t11 := (t9 - (t3 * k.c[16]));
     t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-    t24 := (t12 * t12);
-    t13 := (k.c[0] * (t0 - t2));
-    t14 := (k.c[0] * (t0 - t5));
-    t15 := ((t10 * t13) + (t4 * t14));
+    t13 := (t12 * t12);
+    t14 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t16 := ((t10 * t14) + (t4 * t15));
     t17 := (t9 - t7);
-    t21 := ((t14 * t11) - (t17 * t13));
-    t25 := (((t15 * t15) + (t21 * t21)) + t24);
-    v_gram_z := (t24 * t25);
-    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-        status := DELTA_ESINGULAR;
+    t18 := ((t15 * t11) - (t17 * t14));
+    t19 := (((t16 * t16) + (t18 * t18)) + t13);
+    t20 := (((t17 * t17) + (t10 * t10)) + (t15 * t15));
+    t21 := (((t11 * t11) + (t4 * t4)) + (t14 * t14));
+    t22 := ((t4 * t20) + (t10 * t21));
+    t23 := ((t17 * t21) - (t11 * t20));
+    t24 := (-t22);
+    t25 := ((t18 * t24) - (t16 * t23));
+    t26 := ((t13 * ((t19 * k.c[28]) - ((t22 * t22) + (t23 * t23)))) - (t25 * t25));
+    v_fk_disc := t26;
+    IF NOT (v_fk_disc >= 0.0) THEN
+        status := DELTA_EUNREACHABLE;
     ELSE
-        t16 := (0.5 / t12);
-        t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
-        t22 := (t16 * ((t17 * t19) - (t11 * t18)));
-        t23 := ((t15 * t20) + (t21 * t22));
-        t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
-        v_fk_disc := t26;
-        IF NOT (v_fk_disc >= 0.0) THEN
-            status := DELTA_EUNREACHABLE;
+        v_gram_z := (t13 * t19);
+        IF NOT (ABS(v_gram_z) > k.c[63]) THEN
+            status := DELTA_ESINGULAR;
         ELSE
-            t27 := (delta_sign(t12) * SQRT(t26));
-            v_det_phi_x := (-t27);
-            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+            t29 := (0.5 / t12);
+            t27 := SQRT(t26);
+            t32 := (t29 * t27);
+            v_det_phi_x := (-t32);
+            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                 status := DELTA_ESINGULAR;
             ELSE
-                t28 := (t27 * (1.0 / t26));
-                t29 := ((t23 + t27) * (1.0 / t25));
-                t30 := (t15 * t29);
-                t31 := (t22 - (t21 * t29));
-                t32 := ((t4 * (t30 - t20)) - (t11 * t31));
-                t33 := (t20 - t30);
-                t34 := ((t17 * t31) - (t10 * t33));
-                t35 := ((t12 - t32) - t34);
-                t36 := (t12 * t29);
-                t37 := ((t11 * t36) + (t13 * t33));
-                t38 := ((t14 * t33) + (t17 * t36));
-                t39 := ((t21 + t37) - t38);
-                t40 := ((t0 * t33) - (t1 * t36));
-                t41 := (k.c[0] * t28);
-                t42 := (t40 * t41);
-                t43 := (thd[0] * t42);
-                t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-                t45 := (t36 + t14);
-                t46 := ((t5 * t44) - (t6 * t45));
-                t47 := (t46 * t41);
-                t48 := (thd[1] * t47);
-                t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-                t50 := (t36 + t13);
-                t51 := ((t2 * t49) - (t3 * t50));
-                t52 := (t51 * t41);
-                t53 := (thd[2] * t52);
-                t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-                t55 := ((t13 * t31) - (t4 * t36));
-                t56 := ((t10 * t36) + (t14 * t31));
-                t57 := ((t15 - t55) + t56);
-                t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-                t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-                t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-                t61 := (t60 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36))))) + (thdd[0] * t40))));
-                t62 := (0.8660254037844386 * t54);
-                t63 := (0.5 * t58);
-                t64 := (t60 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t62 - t63)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45))))) + (thdd[1] * t46))));
-                t65 := (t60 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t63 + t62)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50))))) + (thdd[2] * t51))));
-                t66 := (t28 * (((t35 * t61) + (t32 * t64)) + (t34 * t65)));
-                t67 := ((k.c[7] * t66) - k.c[8]);
-                t68 := (t28 * (((t57 * t61) + (t55 * t64)) - (t56 * t65)));
-                t69 := (thd[0] * thd[0]);
-                t70 := (thdd[1] * t5);
-                t71 := (thd[2] * thd[2]);
-                t72 := ((thdd[2] * t2) + (t3 * t71));
-                t73 := (thd[1] * thd[1]);
-                t74 := (t6 * t73);
-                t75 := (((k.c[7] * ((thdd[0] * t0) + (t1 * t69))) + ((k.c[17] * t68) - (((t70 + t72) + t74) * k.c[18]))) - h_ext[0]);
-                t76 := (t28 * (((t39 * t61) - (t37 * t64)) + (t38 * t65)));
-                t77 := (((k.c[17] * t76) - (((t72 - t70) - t74) * k.c[19])) - h_ext[1]);
-                t78 := (((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t71))) - (t5 * t73))) - (t0 * t69)))) + (k.c[17] * t66)) - h_ext[2]);
-                t79 := (k.c[21] * t68);
-                v_tau1 := ((((t1 * t67) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t68)))) + (t42 * (((t57 * t75) + (t39 * t77)) + (t35 * t78)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
-                v_tau2 := ((((t5 * (t79 + (k.c[19] * t76))) + ((thdd[1] * k.c[22]) + (t6 * t67))) + (t47 * (((t55 * t75) - (t37 * t77)) + (t32 * t78)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
-                v_tau3 := ((((t2 * (t79 + (k.c[23] * t76))) + ((thdd[2] * k.c[22]) + (t3 * t67))) + (t52 * (((t38 * t77) - (t56 * t75)) + (t34 * t78)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
+                t28 := ((t27 * (1.0 / t26)) * (t12 + t12));
+                t30 := (t24 * t29);
+                t31 := (t23 * t29);
+                t33 := ((((t16 * t30) + (t18 * t31)) + t32) * (1.0 / t19));
+                t34 := (t16 * t33);
+                t35 := (t31 - (t18 * t33));
+                t36 := ((t4 * (t34 - t30)) - (t11 * t35));
+                t37 := (t30 - t34);
+                t38 := ((t17 * t35) - (t10 * t37));
+                t39 := ((t12 - t36) - t38);
+                t40 := (t12 * t33);
+                t41 := ((t11 * t40) + (t14 * t37));
+                t42 := ((t15 * t37) + (t17 * t40));
+                t43 := ((t18 + t41) - t42);
+                t44 := ((t0 * t37) - (t1 * t40));
+                t45 := (k.c[0] * t28);
+                t46 := (t44 * t45);
+                t47 := (thd[0] * t46);
+                t48 := ((0.8660254037844386 * (t35 - t10)) - (0.5 * (t37 - t17)));
+                t49 := (t40 + t15);
+                t50 := ((t5 * t48) - (t6 * t49));
+                t51 := (t50 * t45);
+                t52 := (thd[1] * t51);
+                t53 := (((-0.5) * (t37 - t11)) - (0.8660254037844386 * (t4 + t35)));
+                t54 := (t40 + t14);
+                t55 := ((t2 * t53) - (t3 * t54));
+                t56 := (t55 * t45);
+                t57 := (thd[2] * t56);
+                t58 := (((t43 * t47) - (t41 * t52)) + (t42 * t57));
+                t59 := ((t14 * t35) - (t4 * t40));
+                t60 := ((t10 * t40) + (t15 * t35));
+                t61 := ((t16 - t59) + t60);
+                t62 := (((t61 * t47) + (t59 * t52)) - (t60 * t57));
+                t63 := (((t39 * t47) + (t36 * t52)) + (t38 * t57));
+                t64 := (((t58 * t58) + (t62 * t62)) + (t63 * t63));
+                t65 := (t64 + (k.c[0] * ((thd[0] * ((2.0 * ((t1 * t63) + (t0 * t62))) + (thd[0] * ((k.c[0] + (t1 * t37)) + (t0 * t40))))) + (thdd[0] * t44))));
+                t66 := (0.8660254037844386 * t58);
+                t67 := (0.5 * t62);
+                t68 := (t64 + (k.c[0] * ((thd[1] * ((2.0 * ((t6 * t63) + (t5 * (t66 - t67)))) + (thd[1] * ((k.c[0] + (t6 * t48)) + (t5 * t49))))) + (thdd[1] * t50))));
+                t69 := (t64 + (k.c[0] * ((thd[2] * ((2.0 * ((t3 * t63) - (t2 * (t67 + t66)))) + (thd[2] * ((k.c[0] + (t3 * t53)) + (t2 * t54))))) + (thdd[2] * t55))));
+                t70 := (t28 * (((t39 * t65) + (t36 * t68)) + (t38 * t69)));
+                t71 := ((k.c[7] * t70) - k.c[8]);
+                t72 := (t28 * (((t61 * t65) + (t59 * t68)) - (t60 * t69)));
+                t73 := (thd[0] * thd[0]);
+                t74 := (thdd[1] * t5);
+                t75 := (thd[2] * thd[2]);
+                t76 := ((thdd[2] * t2) + (t3 * t75));
+                t77 := (thd[1] * thd[1]);
+                t78 := (t6 * t77);
+                t79 := (((k.c[7] * ((thdd[0] * t0) + (t1 * t73))) + ((k.c[17] * t72) - (((t74 + t76) + t78) * k.c[18]))) - h_ext[0]);
+                t80 := (t28 * (((t43 * t65) - (t41 * t68)) + (t42 * t69)));
+                t81 := (((k.c[17] * t80) - (((t76 - t74) - t78) * k.c[19])) - h_ext[1]);
+                t82 := (((k.c[20] + (k.c[7] * (((thdd[0] * t1) + (((thdd[1] * t6) + ((thdd[2] * t3) - (t2 * t75))) - (t5 * t77))) - (t0 * t73)))) + (k.c[17] * t70)) - h_ext[2]);
+                t83 := (k.c[21] * t72);
+                v_tau1 := ((((t1 * t71) + ((thdd[0] * k.c[9]) + (k.c[7] * (t0 * t72)))) + (t46 * (((t61 * t79) + (t43 * t81)) + (t39 * t82)))) + ((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))));
+                v_tau2 := ((((t5 * (t83 + (k.c[19] * t80))) + ((thdd[1] * k.c[22]) + (t6 * t71))) + (t51 * (((t59 * t79) - (t41 * t81)) + (t36 * t82)))) + ((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))));
+                v_tau3 := ((((t2 * (t83 + (k.c[23] * t80))) + ((thdd[2] * k.c[22]) + (t3 * t71))) + (t56 * (((t42 * t81) - (t60 * t79)) + (t38 * t82)))) + ((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))));
                 IF NOT (delta_finite(v_tau1) AND delta_finite(v_tau2) AND delta_finite(v_tau3)) THEN
                     status := DELTA_EINVAL;
                 ELSE
@@ -607,15 +618,15 @@ ELSE
                     tau[1] := v_tau2;
                     tau[2] := v_tau3;
                     IF with_state THEN
-                        x_out[0] := ((k.c[26] + t8) + t33);
-                        x_out[1] := t31;
-                        x_out[2] := ((k.c[29] * t0) - t36);
-                        xd_out[0] := t58;
-                        xd_out[1] := t54;
-                        xd_out[2] := t59;
-                        xdd_out[0] := t68;
-                        xdd_out[1] := t76;
-                        xdd_out[2] := t66;
+                        x_out[0] := ((k.c[26] + t8) + t37);
+                        x_out[1] := t35;
+                        x_out[2] := ((k.c[30] * t0) - t40);
+                        xd_out[0] := t62;
+                        xd_out[1] := t58;
+                        xd_out[2] := t63;
+                        xdd_out[0] := t72;
+                        xdd_out[1] := t80;
+                        xdd_out[2] := t70;
                     END_IF
                 END_IF
             END_IF
@@ -665,10 +676,10 @@ ELSE
     t2 := (x[0] - k.c[26]);
     t3 := (t2 * t2);
     t4 := (t1 + t3);
-    t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[30]) - k.c[24]) * k.c[31]);
+    t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[31]) - k.c[24]) * k.c[32]);
     t8 := (t4 - (t6 * t6));
     v_disc1 := t8;
-    IF NOT (v_disc1 >= k.c[63]) THEN
+    IF NOT (v_disc1 >= k.c[64]) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         t20 := (x[1] * 0.8660254037844386);
@@ -676,19 +687,19 @@ ELSE
         t22 := ((t20 - t21) - k.c[26]);
         t23 := (t1 + (t22 * t22));
         t25 := (x[0] * (x[0] - k.c[10]));
-        t26 := (t1 + k.c[33]);
-        t27 := ((t25 + ((x[1] * (x[1] + k.c[32])) + t26)) * k.c[31]);
+        t26 := (t1 + k.c[34]);
+        t27 := ((t25 + ((x[1] * (x[1] + k.c[33])) + t26)) * k.c[32]);
         t28 := (t23 - (t27 * t27));
         v_disc2 := t28;
-        IF NOT (v_disc2 >= k.c[63]) THEN
+        IF NOT (v_disc2 >= k.c[64]) THEN
             status := DELTA_EUNREACHABLE;
         ELSE
             t32 := ((k.c[10] - t21) - t20);
             t33 := (t1 + (t32 * t32));
-            t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[32])))) * k.c[31]);
+            t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[33])))) * k.c[32]);
             t36 := (t33 - (t35 * t35));
             v_disc3 := t36;
-            IF NOT (v_disc3 >= k.c[63]) THEN
+            IF NOT (v_disc3 >= k.c[64]) THEN
                 status := DELTA_EUNREACHABLE;
             ELSE
                 t7 := SQRT(t1);
@@ -703,7 +714,7 @@ ELSE
                         t12 := (t11 * t9);
                         t16 := (k.c[0] * t12);
                         v_pivot1 := t16;
-                        IF NOT (ABS(v_pivot1) > k.c[64]) THEN
+                        IF NOT (ABS(v_pivot1) > k.c[65]) THEN
                             status := DELTA_ESINGULAR;
                         ELSE
                             IF NOT (t28 >= 0.0) THEN
@@ -713,7 +724,7 @@ ELSE
                                 t41 := (t11 * t29);
                                 t53 := (k.c[0] * t41);
                                 v_pivot2 := t53;
-                                IF NOT (ABS(v_pivot2) > k.c[64]) THEN
+                                IF NOT (ABS(v_pivot2) > k.c[65]) THEN
                                     status := DELTA_ESINGULAR;
                                 ELSE
                                     IF NOT (t36 >= 0.0) THEN
@@ -723,7 +734,7 @@ ELSE
                                         t38 := (t11 * t37);
                                         t59 := (k.c[0] * t38);
                                         v_pivot3 := t59;
-                                        IF NOT (ABS(v_pivot3) > k.c[64]) THEN
+                                        IF NOT (ABS(v_pivot3) > k.c[65]) THEN
                                             status := DELTA_ESINGULAR;
                                         ELSE
                                             t5 := (1.0 / t4);
@@ -748,7 +759,7 @@ ELSE
                                             t50 := ((t48 * t45) - (t31 * t47));
                                             t51 := (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
                                             v_det_phi_x := t51;
-                                            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                                            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                                                 status := DELTA_ESINGULAR;
                                             ELSE
                                                 t0 := ((xdd[2] * k.c[7]) - k.c[8]);
@@ -849,10 +860,10 @@ ELSE
     t2 := (x[0] - k.c[26]);
     t3 := (t2 * t2);
     t4 := (t1 + t3);
-    t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[30]) - k.c[24]) * k.c[31]);
+    t6 := ((((t1 + ((x[1] * x[1]) + t3)) + k.c[31]) - k.c[24]) * k.c[32]);
     t8 := (t4 - (t6 * t6));
     v_disc1 := t8;
-    IF NOT (v_disc1 >= k.c[63]) THEN
+    IF NOT (v_disc1 >= k.c[64]) THEN
         status := DELTA_EUNREACHABLE;
     ELSE
         t20 := (x[1] * 0.8660254037844386);
@@ -860,19 +871,19 @@ ELSE
         t22 := ((t20 - t21) - k.c[26]);
         t23 := (t1 + (t22 * t22));
         t25 := (x[0] * (x[0] - k.c[10]));
-        t26 := (t1 + k.c[33]);
-        t27 := ((t25 + ((x[1] * (x[1] + k.c[32])) + t26)) * k.c[31]);
+        t26 := (t1 + k.c[34]);
+        t27 := ((t25 + ((x[1] * (x[1] + k.c[33])) + t26)) * k.c[32]);
         t28 := (t23 - (t27 * t27));
         v_disc2 := t28;
-        IF NOT (v_disc2 >= k.c[63]) THEN
+        IF NOT (v_disc2 >= k.c[64]) THEN
             status := DELTA_EUNREACHABLE;
         ELSE
             t32 := ((k.c[10] - t21) - t20);
             t33 := (t1 + (t32 * t32));
-            t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[32])))) * k.c[31]);
+            t35 := ((t25 + (t26 + (x[1] * (x[1] - k.c[33])))) * k.c[32]);
             t36 := (t33 - (t35 * t35));
             v_disc3 := t36;
-            IF NOT (v_disc3 >= k.c[63]) THEN
+            IF NOT (v_disc3 >= k.c[64]) THEN
                 status := DELTA_EUNREACHABLE;
             ELSE
                 t7 := SQRT(t1);
@@ -887,7 +898,7 @@ ELSE
                         t12 := (t11 * t9);
                         t16 := (k.c[0] * t12);
                         v_pivot1 := t16;
-                        IF NOT (ABS(v_pivot1) > k.c[64]) THEN
+                        IF NOT (ABS(v_pivot1) > k.c[65]) THEN
                             status := DELTA_ESINGULAR;
                         ELSE
                             IF NOT (t28 >= 0.0) THEN
@@ -897,7 +908,7 @@ ELSE
                                 t41 := (t11 * t29);
                                 t53 := (k.c[0] * t41);
                                 v_pivot2 := t53;
-                                IF NOT (ABS(v_pivot2) > k.c[64]) THEN
+                                IF NOT (ABS(v_pivot2) > k.c[65]) THEN
                                     status := DELTA_ESINGULAR;
                                 ELSE
                                     IF NOT (t36 >= 0.0) THEN
@@ -907,7 +918,7 @@ ELSE
                                         t38 := (t11 * t37);
                                         t59 := (k.c[0] * t38);
                                         v_pivot3 := t59;
-                                        IF NOT (ABS(v_pivot3) > k.c[64]) THEN
+                                        IF NOT (ABS(v_pivot3) > k.c[65]) THEN
                                             status := DELTA_ESINGULAR;
                                         ELSE
                                             t5 := (1.0 / t4);
@@ -932,7 +943,7 @@ ELSE
                                             t50 := ((t48 * t45) - (t31 * t47));
                                             t51 := (((t14 * t46) + (x[1] * t49)) + (t15 * t50));
                                             v_det_phi_x := t51;
-                                            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                                            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                                                 status := DELTA_ESINGULAR;
                                             ELSE
                                                 t0 := ((xdd[2] * k.c[7]) - k.c[8]);
@@ -993,7 +1004,7 @@ delta_f_tau_cartesian_ext := status;
 END_FUNCTION
 
 (* M_f (full): forward_joint Joint accelerations for joint angles, rates and motor torques (no external force).
-   Operations per evaluation: 451 (input checks 2 more). *)
+   Operations per evaluation: 456 (input checks 2 more). *)
 FUNCTION delta_f_forward_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1024,8 +1035,9 @@ VAR
     t96, t97, t98, t99, t100, t101, t102, t103 : LREAL;
     t104, t105, t106, t107, t108, t109, t110, t111 : LREAL;
     t112, t113, t114, t115, t116, t117, t118, t119 : LREAL;
-    t120, t121, t122, t123, v_acc1, v_acc2, v_acc3, v_gram_z : LREAL;
-    v_fk_disc, v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
+    t120, t121, t122, t123, t124, t125, t126, t127 : LREAL;
+    v_acc1, v_acc2, v_acc3, v_fk_disc, v_gram_z, v_det_phi_x, v_pd1, v_pd2 : LREAL;
+    v_pd3 : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1047,141 +1059,145 @@ ELSE
     t10 := (k.c[12] + (t6 * k.c[14]));
     t11 := (t9 - (t3 * k.c[16]));
     t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-    t24 := (t12 * t12);
-    t13 := (k.c[0] * (t0 - t2));
-    t14 := (k.c[0] * (t0 - t5));
-    t15 := ((t10 * t13) + (t4 * t14));
+    t13 := (t12 * t12);
+    t14 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t16 := ((t10 * t14) + (t4 * t15));
     t17 := (t9 - t7);
-    t21 := ((t14 * t11) - (t17 * t13));
-    t25 := (((t15 * t15) + (t21 * t21)) + t24);
-    v_gram_z := (t24 * t25);
-    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-        status := DELTA_ESINGULAR;
+    t18 := ((t15 * t11) - (t17 * t14));
+    t19 := (((t16 * t16) + (t18 * t18)) + t13);
+    t20 := (((t17 * t17) + (t10 * t10)) + (t15 * t15));
+    t21 := (((t11 * t11) + (t4 * t4)) + (t14 * t14));
+    t22 := ((t4 * t20) + (t10 * t21));
+    t23 := ((t17 * t21) - (t11 * t20));
+    t24 := (-t22);
+    t25 := ((t18 * t24) - (t16 * t23));
+    t26 := ((t13 * ((t19 * k.c[28]) - ((t22 * t22) + (t23 * t23)))) - (t25 * t25));
+    v_fk_disc := t26;
+    IF NOT (v_fk_disc >= 0.0) THEN
+        status := DELTA_EUNREACHABLE;
     ELSE
-        t16 := (0.5 / t12);
-        t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
-        t22 := (t16 * ((t17 * t19) - (t11 * t18)));
-        t23 := ((t15 * t20) + (t21 * t22));
-        t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
-        v_fk_disc := t26;
-        IF NOT (v_fk_disc >= 0.0) THEN
-            status := DELTA_EUNREACHABLE;
+        v_gram_z := (t13 * t19);
+        IF NOT (ABS(v_gram_z) > k.c[63]) THEN
+            status := DELTA_ESINGULAR;
         ELSE
-            t27 := (delta_sign(t12) * SQRT(t26));
-            v_det_phi_x := (-t27);
-            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+            t29 := (0.5 / t12);
+            t27 := SQRT(t26);
+            t32 := (t29 * t27);
+            v_det_phi_x := (-t32);
+            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                 status := DELTA_ESINGULAR;
             ELSE
-                t29 := ((t23 + t27) * (1.0 / t25));
-                t30 := (t15 * t29);
-                t33 := (t20 - t30);
-                t36 := (t12 * t29);
-                t40 := ((t0 * t33) - (t1 * t36));
-                t31 := (t22 - (t21 * t29));
-                t32 := ((t4 * (t30 - t20)) - (t11 * t31));
-                t34 := ((t17 * t31) - (t10 * t33));
-                t35 := ((t12 - t32) - t34);
-                t28 := (t27 * (1.0 / t26));
-                t41 := (k.c[0] * t28);
-                t42 := (t40 * t41);
-                t82 := (t35 * t42);
-                t83 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t82)));
-                t37 := ((t11 * t36) + (t13 * t33));
-                t38 := ((t14 * t33) + (t17 * t36));
-                t39 := ((t21 + t37) - t38);
-                t84 := (t39 * t42);
-                t85 := (t28 * (k.c[17] * t84));
-                t55 := ((t13 * t31) - (t4 * t36));
-                t56 := ((t10 * t36) + (t14 * t31));
-                t57 := ((t15 - t55) + t56);
-                t86 := (t57 * t42);
-                t87 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t86)));
-                t88 := (k.c[7] * t82);
-                t89 := (((k.c[9] + (t40 * (k.c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k.c[7] * t86)));
-                v_pd1 := t89;
-                IF NOT (v_pd1 > k.c[65]) THEN
+                t30 := (t24 * t29);
+                t31 := (t23 * t29);
+                t33 := ((((t16 * t30) + (t18 * t31)) + t32) * (1.0 / t19));
+                t34 := (t16 * t33);
+                t37 := (t30 - t34);
+                t40 := (t12 * t33);
+                t44 := ((t0 * t37) - (t1 * t40));
+                t35 := (t31 - (t18 * t33));
+                t36 := ((t4 * (t34 - t30)) - (t11 * t35));
+                t38 := ((t17 * t35) - (t10 * t37));
+                t39 := ((t12 - t36) - t38);
+                t28 := ((t27 * (1.0 / t26)) * (t12 + t12));
+                t45 := (k.c[0] * t28);
+                t46 := (t44 * t45);
+                t86 := (t39 * t46);
+                t87 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t86)));
+                t41 := ((t11 * t40) + (t14 * t37));
+                t42 := ((t15 * t37) + (t17 * t40));
+                t43 := ((t18 + t41) - t42);
+                t88 := (t43 * t46);
+                t89 := (t28 * (k.c[17] * t88));
+                t59 := ((t14 * t35) - (t4 * t40));
+                t60 := ((t10 * t40) + (t15 * t35));
+                t61 := ((t16 - t59) + t60);
+                t90 := (t61 * t46);
+                t91 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t90)));
+                t92 := (k.c[7] * t86);
+                t93 := (((k.c[9] + (t44 * (k.c[0] * (((t39 * t87) + (t43 * t89)) + (t61 * t91))))) + (t1 * t92)) + (t0 * (k.c[7] * t90)));
+                v_pd1 := t93;
+                IF NOT (v_pd1 > k.c[66]) THEN
                     status := DELTA_ESINGULAR;
                 ELSE
-                    t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-                    t45 := (t36 + t14);
-                    t46 := ((t5 * t44) - (t6 * t45));
-                    t47 := (t46 * t41);
-                    t95 := (t32 * t47);
-                    t96 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t95)));
-                    t97 := (-t37);
-                    t98 := (t97 * t47);
-                    t99 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t98)));
-                    t100 := (t55 * t47);
-                    t101 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t100)));
-                    t102 := (k.c[7] * t95);
-                    t103 := (k.c[19] * t98);
-                    t104 := (k.c[18] * t100);
-                    t91 := (k.c[19] * t84);
-                    t92 := (k.c[18] * t86);
-                    t93 := (((t46 * (k.c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
-                    t90 := (1.0 / t89);
-                    t94 := (t93 * t90);
-                    t105 := ((((k.c[22] + (t46 * (k.c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
-                    v_pd2 := t105;
-                    IF NOT (v_pd2 > k.c[65]) THEN
+                    t48 := ((0.8660254037844386 * (t35 - t10)) - (0.5 * (t37 - t17)));
+                    t49 := (t40 + t15);
+                    t50 := ((t5 * t48) - (t6 * t49));
+                    t51 := (t50 * t45);
+                    t99 := (t36 * t51);
+                    t100 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t99)));
+                    t101 := (-t41);
+                    t102 := (t101 * t51);
+                    t103 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t102)));
+                    t104 := (t59 * t51);
+                    t105 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t104)));
+                    t106 := (k.c[7] * t99);
+                    t107 := (k.c[19] * t102);
+                    t108 := (k.c[18] * t104);
+                    t95 := (k.c[19] * t88);
+                    t96 := (k.c[18] * t90);
+                    t97 := (((t50 * (k.c[0] * (((t36 * t87) - (t41 * t89)) + (t59 * t91)))) + (t6 * t92)) + (t5 * (t95 - t96)));
+                    t94 := (1.0 / t93);
+                    t98 := (t97 * t94);
+                    t109 := ((((k.c[22] + (t50 * (k.c[0] * (((t36 * t100) + (t101 * t103)) + (t59 * t105))))) + (t6 * t106)) + (t5 * (t107 - t108))) - (t97 * t98));
+                    v_pd2 := t109;
+                    IF NOT (v_pd2 > k.c[66]) THEN
                         status := DELTA_ESINGULAR;
                     ELSE
-                        t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-                        t50 := (t36 + t13);
-                        t51 := ((t2 * t49) - (t3 * t50));
-                        t52 := (t51 * t41);
-                        t113 := (t34 * t52);
-                        t114 := (t38 * t52);
-                        t115 := (-t56);
-                        t116 := (t115 * t52);
-                        t109 := (((t51 * (k.c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
-                        t110 := (t109 * t90);
-                        t111 := ((((t51 * (k.c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
-                        t106 := (1.0 / t105);
-                        t112 := (t106 * t111);
-                        t117 := (((((k.c[22] + (t51 * (k.c[0] * (((t34 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t113)))) + (t38 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t114))))) + (t115 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t116)))))))) + (t3 * (k.c[7] * t113))) - (t2 * ((k.c[19] * t114) + (k.c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
-                        v_pd3 := t117;
-                        IF NOT (v_pd3 > k.c[65]) THEN
+                        t53 := (((-0.5) * (t37 - t11)) - (0.8660254037844386 * (t4 + t35)));
+                        t54 := (t40 + t14);
+                        t55 := ((t2 * t53) - (t3 * t54));
+                        t56 := (t55 * t45);
+                        t117 := (t38 * t56);
+                        t118 := (t42 * t56);
+                        t119 := (-t60);
+                        t120 := (t119 * t56);
+                        t113 := (((t55 * (k.c[0] * (((t38 * t87) + (t42 * t89)) - (t60 * t91)))) + (t3 * t92)) - (t2 * (t95 + t96)));
+                        t114 := (t113 * t94);
+                        t115 := ((((t55 * (k.c[0] * (((t38 * t100) + (t42 * t103)) - (t60 * t105)))) + (t3 * t106)) - (t2 * (t107 + t108))) - (t97 * t114));
+                        t110 := (1.0 / t109);
+                        t116 := (t110 * t115);
+                        t121 := (((((k.c[22] + (t55 * (k.c[0] * (((t38 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t117)))) + (t42 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t118))))) + (t119 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t120)))))))) + (t3 * (k.c[7] * t117))) - (t2 * ((k.c[19] * t118) + (k.c[18] * t120)))) - (t113 * t114)) - (t115 * t116));
+                        v_pd3 := t121;
+                        IF NOT (v_pd3 > k.c[66]) THEN
                             status := DELTA_ESINGULAR;
                         ELSE
-                            t43 := (thd[0] * t42);
-                            t48 := (thd[1] * t47);
-                            t53 := (thd[2] * t52);
-                            t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-                            t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-                            t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-                            t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-                            t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36)))));
-                            t62 := (t60 + (k.c[0] * t61));
-                            t63 := (0.8660254037844386 * t54);
-                            t64 := (0.5 * t58);
-                            t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
-                            t66 := (t60 + (k.c[0] * t65));
-                            t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
-                            t68 := (t60 + (k.c[0] * t67));
-                            t69 := (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
-                            t70 := ((k.c[7] * t69) - k.c[8]);
-                            t71 := (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
-                            t72 := (thd[0] * thd[0]);
-                            t73 := (thd[2] * thd[2]);
-                            t74 := (t3 * t73);
-                            t75 := (thd[1] * thd[1]);
-                            t76 := (t6 * t75);
-                            t77 := ((k.c[7] * (t1 * t72)) + ((k.c[17] * t71) - (k.c[18] * (t74 + t76))));
-                            t78 := (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
-                            t79 := ((k.c[17] * t78) - (k.c[19] * (t74 - t76)));
-                            t80 := ((k.c[20] - (k.c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k.c[17] * t69));
-                            t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
-                            t107 := (k.c[21] * t71);
-                            t108 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k.c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
-                            t118 := ((1.0 / t117) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k.c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
-                            t119 := ((t106 * t108) - (t112 * t118));
-                            t120 := (((t81 * t90) - (t94 * t119)) - (t110 * t118));
-                            v_acc1 := t120;
-                            v_acc2 := t119;
-                            v_acc3 := t118;
+                            t47 := (thd[0] * t46);
+                            t52 := (thd[1] * t51);
+                            t57 := (thd[2] * t56);
+                            t58 := (((t43 * t47) - (t41 * t52)) + (t42 * t57));
+                            t62 := (((t61 * t47) + (t59 * t52)) - (t60 * t57));
+                            t63 := (((t39 * t47) + (t36 * t52)) + (t38 * t57));
+                            t64 := (((t58 * t58) + (t62 * t62)) + (t63 * t63));
+                            t65 := (thd[0] * ((2.0 * ((t1 * t63) + (t0 * t62))) + (thd[0] * ((k.c[0] + (t1 * t37)) + (t0 * t40)))));
+                            t66 := (t64 + (k.c[0] * t65));
+                            t67 := (0.8660254037844386 * t58);
+                            t68 := (0.5 * t62);
+                            t69 := (thd[1] * ((2.0 * ((t6 * t63) + (t5 * (t67 - t68)))) + (thd[1] * ((k.c[0] + (t6 * t48)) + (t5 * t49)))));
+                            t70 := (t64 + (k.c[0] * t69));
+                            t71 := (thd[2] * ((2.0 * ((t3 * t63) - (t2 * (t68 + t67)))) + (thd[2] * ((k.c[0] + (t3 * t53)) + (t2 * t54)))));
+                            t72 := (t64 + (k.c[0] * t71));
+                            t73 := (t28 * (((t39 * t66) + (t36 * t70)) + (t38 * t72)));
+                            t74 := ((k.c[7] * t73) - k.c[8]);
+                            t75 := (t28 * (((t61 * t66) + (t59 * t70)) - (t60 * t72)));
+                            t76 := (thd[0] * thd[0]);
+                            t77 := (thd[2] * thd[2]);
+                            t78 := (t3 * t77);
+                            t79 := (thd[1] * thd[1]);
+                            t80 := (t6 * t79);
+                            t81 := ((k.c[7] * (t1 * t76)) + ((k.c[17] * t75) - (k.c[18] * (t78 + t80))));
+                            t82 := (t28 * (((t43 * t66) - (t41 * t70)) + (t42 * t72)));
+                            t83 := ((k.c[17] * t82) - (k.c[19] * (t78 - t80)));
+                            t84 := ((k.c[20] - (k.c[7] * ((t2 * t77) + ((t5 * t79) + (t0 * t76))))) + (k.c[17] * t73));
+                            t85 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t74) + (k.c[7] * (t0 * t75))) + (t46 * (((t61 * t81) + (t43 * t83)) + (t39 * t84))))));
+                            t111 := (k.c[21] * t75);
+                            t112 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t111 + (k.c[19] * t82))) + (t6 * t74)) + (t51 * (((t59 * t81) - (t41 * t83)) + (t36 * t84)))))) - (t85 * t98));
+                            t122 := ((1.0 / t121) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t111 + (k.c[23] * t82))) + (t3 * t74)) + (t56 * (((t42 * t83) - (t60 * t81)) + (t38 * t84)))))) - (t85 * t114)) - (t116 * t112)));
+                            t123 := ((t110 * t112) - (t116 * t122));
+                            t124 := (((t85 * t94) - (t98 * t123)) - (t114 * t122));
+                            v_acc1 := t124;
+                            v_acc2 := t123;
+                            v_acc3 := t122;
                             IF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
                                 status := DELTA_EINVAL;
                             ELSE
@@ -1189,18 +1205,18 @@ ELSE
                                 thdd[1] := v_acc2;
                                 thdd[2] := v_acc3;
                                 IF with_state THEN
-                                    t121 := (t60 + (k.c[0] * (t61 + (t40 * t120))));
-                                    t122 := (t60 + (k.c[0] * (t65 + (t46 * t119))));
-                                    t123 := (t60 + (k.c[0] * (t67 + (t51 * t118))));
-                                    x_out[0] := ((k.c[26] + t8) + t33);
-                                    x_out[1] := t31;
-                                    x_out[2] := ((k.c[29] * t0) - t36);
-                                    xd_out[0] := t58;
-                                    xd_out[1] := t54;
-                                    xd_out[2] := t59;
-                                    xdd_out[0] := (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
-                                    xdd_out[1] := (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
-                                    xdd_out[2] := (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                                    t125 := (t64 + (k.c[0] * (t65 + (t44 * t124))));
+                                    t126 := (t64 + (k.c[0] * (t69 + (t50 * t123))));
+                                    t127 := (t64 + (k.c[0] * (t71 + (t55 * t122))));
+                                    x_out[0] := ((k.c[26] + t8) + t37);
+                                    x_out[1] := t35;
+                                    x_out[2] := ((k.c[30] * t0) - t40);
+                                    xd_out[0] := t62;
+                                    xd_out[1] := t58;
+                                    xd_out[2] := t63;
+                                    xdd_out[0] := (t28 * (((t61 * t125) + (t59 * t126)) + (t119 * t127)));
+                                    xdd_out[1] := (t28 * (((t43 * t125) + (t101 * t126)) + (t42 * t127)));
+                                    xdd_out[2] := (t28 * (((t39 * t125) + (t36 * t126)) + (t38 * t127)));
                                 END_IF
                             END_IF
                         END_IF
@@ -1214,7 +1230,7 @@ delta_f_forward_joint := status;
 END_FUNCTION
 
 (* M_f (full): forward_joint_ext Joint accelerations for joint angles, rates and motor torques with an external force h_ext on the platform.
-   Operations per evaluation: 454 (input checks 2 more). *)
+   Operations per evaluation: 459 (input checks 2 more). *)
 FUNCTION delta_f_forward_joint_ext : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1246,8 +1262,9 @@ VAR
     t96, t97, t98, t99, t100, t101, t102, t103 : LREAL;
     t104, t105, t106, t107, t108, t109, t110, t111 : LREAL;
     t112, t113, t114, t115, t116, t117, t118, t119 : LREAL;
-    t120, t121, t122, t123, v_acc1, v_acc2, v_acc3, v_gram_z : LREAL;
-    v_fk_disc, v_det_phi_x, v_pd1, v_pd2, v_pd3 : LREAL;
+    t120, t121, t122, t123, t124, t125, t126, t127 : LREAL;
+    v_acc1, v_acc2, v_acc3, v_fk_disc, v_gram_z, v_det_phi_x, v_pd1, v_pd2 : LREAL;
+    v_pd3 : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1269,141 +1286,145 @@ ELSE
     t10 := (k.c[12] + (t6 * k.c[14]));
     t11 := (t9 - (t3 * k.c[16]));
     t12 := ((t4 * (t7 - t9)) - (t10 * t11));
-    t24 := (t12 * t12);
-    t13 := (k.c[0] * (t0 - t2));
-    t14 := (k.c[0] * (t0 - t5));
-    t15 := ((t10 * t13) + (t4 * t14));
+    t13 := (t12 * t12);
+    t14 := (k.c[0] * (t0 - t2));
+    t15 := (k.c[0] * (t0 - t5));
+    t16 := ((t10 * t14) + (t4 * t15));
     t17 := (t9 - t7);
-    t21 := ((t14 * t11) - (t17 * t13));
-    t25 := (((t15 * t15) + (t21 * t21)) + t24);
-    v_gram_z := (t24 * t25);
-    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-        status := DELTA_ESINGULAR;
+    t18 := ((t15 * t11) - (t17 * t14));
+    t19 := (((t16 * t16) + (t18 * t18)) + t13);
+    t20 := (((t17 * t17) + (t10 * t10)) + (t15 * t15));
+    t21 := (((t11 * t11) + (t4 * t4)) + (t14 * t14));
+    t22 := ((t4 * t20) + (t10 * t21));
+    t23 := ((t17 * t21) - (t11 * t20));
+    t24 := (-t22);
+    t25 := ((t18 * t24) - (t16 * t23));
+    t26 := ((t13 * ((t19 * k.c[28]) - ((t22 * t22) + (t23 * t23)))) - (t25 * t25));
+    v_fk_disc := t26;
+    IF NOT (v_fk_disc >= 0.0) THEN
+        status := DELTA_EUNREACHABLE;
     ELSE
-        t16 := (0.5 / t12);
-        t18 := (((t17 * t17) + (t10 * t10)) + (t14 * t14));
-        t19 := (((t11 * t11) + (t4 * t4)) + (t13 * t13));
-        t20 := (t16 * (-((t4 * t18) + (t10 * t19))));
-        t22 := (t16 * ((t17 * t19) - (t11 * t18)));
-        t23 := ((t15 * t20) + (t21 * t22));
-        t26 := ((t23 * t23) - (t25 * (((t20 * t20) + (t22 * t22)) - k.c[24])));
-        v_fk_disc := t26;
-        IF NOT (v_fk_disc >= 0.0) THEN
-            status := DELTA_EUNREACHABLE;
+        v_gram_z := (t13 * t19);
+        IF NOT (ABS(v_gram_z) > k.c[63]) THEN
+            status := DELTA_ESINGULAR;
         ELSE
-            t27 := (delta_sign(t12) * SQRT(t26));
-            v_det_phi_x := (-t27);
-            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+            t29 := (0.5 / t12);
+            t27 := SQRT(t26);
+            t32 := (t29 * t27);
+            v_det_phi_x := (-t32);
+            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                 status := DELTA_ESINGULAR;
             ELSE
-                t29 := ((t23 + t27) * (1.0 / t25));
-                t30 := (t15 * t29);
-                t33 := (t20 - t30);
-                t36 := (t12 * t29);
-                t40 := ((t0 * t33) - (t1 * t36));
-                t31 := (t22 - (t21 * t29));
-                t32 := ((t4 * (t30 - t20)) - (t11 * t31));
-                t34 := ((t17 * t31) - (t10 * t33));
-                t35 := ((t12 - t32) - t34);
-                t28 := (t27 * (1.0 / t26));
-                t41 := (k.c[0] * t28);
-                t42 := (t40 * t41);
-                t82 := (t35 * t42);
-                t83 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t82)));
-                t37 := ((t11 * t36) + (t13 * t33));
-                t38 := ((t14 * t33) + (t17 * t36));
-                t39 := ((t21 + t37) - t38);
-                t84 := (t39 * t42);
-                t85 := (t28 * (k.c[17] * t84));
-                t55 := ((t13 * t31) - (t4 * t36));
-                t56 := ((t10 * t36) + (t14 * t31));
-                t57 := ((t15 - t55) + t56);
-                t86 := (t57 * t42);
-                t87 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t86)));
-                t88 := (k.c[7] * t82);
-                t89 := (((k.c[9] + (t40 * (k.c[0] * (((t35 * t83) + (t39 * t85)) + (t57 * t87))))) + (t1 * t88)) + (t0 * (k.c[7] * t86)));
-                v_pd1 := t89;
-                IF NOT (v_pd1 > k.c[65]) THEN
+                t30 := (t24 * t29);
+                t31 := (t23 * t29);
+                t33 := ((((t16 * t30) + (t18 * t31)) + t32) * (1.0 / t19));
+                t34 := (t16 * t33);
+                t37 := (t30 - t34);
+                t40 := (t12 * t33);
+                t44 := ((t0 * t37) - (t1 * t40));
+                t35 := (t31 - (t18 * t33));
+                t36 := ((t4 * (t34 - t30)) - (t11 * t35));
+                t38 := ((t17 * t35) - (t10 * t37));
+                t39 := ((t12 - t36) - t38);
+                t28 := ((t27 * (1.0 / t26)) * (t12 + t12));
+                t45 := (k.c[0] * t28);
+                t46 := (t44 * t45);
+                t86 := (t39 * t46);
+                t87 := (t28 * ((t1 * k.c[7]) + (k.c[17] * t86)));
+                t41 := ((t11 * t40) + (t14 * t37));
+                t42 := ((t15 * t37) + (t17 * t40));
+                t43 := ((t18 + t41) - t42);
+                t88 := (t43 * t46);
+                t89 := (t28 * (k.c[17] * t88));
+                t59 := ((t14 * t35) - (t4 * t40));
+                t60 := ((t10 * t40) + (t15 * t35));
+                t61 := ((t16 - t59) + t60);
+                t90 := (t61 * t46);
+                t91 := (t28 * ((t0 * k.c[7]) + (k.c[17] * t90)));
+                t92 := (k.c[7] * t86);
+                t93 := (((k.c[9] + (t44 * (k.c[0] * (((t39 * t87) + (t43 * t89)) + (t61 * t91))))) + (t1 * t92)) + (t0 * (k.c[7] * t90)));
+                v_pd1 := t93;
+                IF NOT (v_pd1 > k.c[66]) THEN
                     status := DELTA_ESINGULAR;
                 ELSE
-                    t44 := ((0.8660254037844386 * (t31 - t10)) - (0.5 * (t33 - t17)));
-                    t45 := (t36 + t14);
-                    t46 := ((t5 * t44) - (t6 * t45));
-                    t47 := (t46 * t41);
-                    t95 := (t32 * t47);
-                    t96 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t95)));
-                    t97 := (-t37);
-                    t98 := (t97 * t47);
-                    t99 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t98)));
-                    t100 := (t55 * t47);
-                    t101 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t100)));
-                    t102 := (k.c[7] * t95);
-                    t103 := (k.c[19] * t98);
-                    t104 := (k.c[18] * t100);
-                    t91 := (k.c[19] * t84);
-                    t92 := (k.c[18] * t86);
-                    t93 := (((t46 * (k.c[0] * (((t32 * t83) - (t37 * t85)) + (t55 * t87)))) + (t6 * t88)) + (t5 * (t91 - t92)));
-                    t90 := (1.0 / t89);
-                    t94 := (t93 * t90);
-                    t105 := ((((k.c[22] + (t46 * (k.c[0] * (((t32 * t96) + (t97 * t99)) + (t55 * t101))))) + (t6 * t102)) + (t5 * (t103 - t104))) - (t93 * t94));
-                    v_pd2 := t105;
-                    IF NOT (v_pd2 > k.c[65]) THEN
+                    t48 := ((0.8660254037844386 * (t35 - t10)) - (0.5 * (t37 - t17)));
+                    t49 := (t40 + t15);
+                    t50 := ((t5 * t48) - (t6 * t49));
+                    t51 := (t50 * t45);
+                    t99 := (t36 * t51);
+                    t100 := (t28 * ((t6 * k.c[7]) + (k.c[17] * t99)));
+                    t101 := (-t41);
+                    t102 := (t101 * t51);
+                    t103 := (t28 * ((t5 * k.c[19]) + (k.c[17] * t102)));
+                    t104 := (t59 * t51);
+                    t105 := (t28 * ((t5 * k.c[21]) + (k.c[17] * t104)));
+                    t106 := (k.c[7] * t99);
+                    t107 := (k.c[19] * t102);
+                    t108 := (k.c[18] * t104);
+                    t95 := (k.c[19] * t88);
+                    t96 := (k.c[18] * t90);
+                    t97 := (((t50 * (k.c[0] * (((t36 * t87) - (t41 * t89)) + (t59 * t91)))) + (t6 * t92)) + (t5 * (t95 - t96)));
+                    t94 := (1.0 / t93);
+                    t98 := (t97 * t94);
+                    t109 := ((((k.c[22] + (t50 * (k.c[0] * (((t36 * t100) + (t101 * t103)) + (t59 * t105))))) + (t6 * t106)) + (t5 * (t107 - t108))) - (t97 * t98));
+                    v_pd2 := t109;
+                    IF NOT (v_pd2 > k.c[66]) THEN
                         status := DELTA_ESINGULAR;
                     ELSE
-                        t49 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t4 + t31)));
-                        t50 := (t36 + t13);
-                        t51 := ((t2 * t49) - (t3 * t50));
-                        t52 := (t51 * t41);
-                        t113 := (t34 * t52);
-                        t114 := (t38 * t52);
-                        t115 := (-t56);
-                        t116 := (t115 * t52);
-                        t109 := (((t51 * (k.c[0] * (((t34 * t83) + (t38 * t85)) - (t56 * t87)))) + (t3 * t88)) - (t2 * (t91 + t92)));
-                        t110 := (t109 * t90);
-                        t111 := ((((t51 * (k.c[0] * (((t34 * t96) + (t38 * t99)) - (t56 * t101)))) + (t3 * t102)) - (t2 * (t103 + t104))) - (t93 * t110));
-                        t106 := (1.0 / t105);
-                        t112 := (t106 * t111);
-                        t117 := (((((k.c[22] + (t51 * (k.c[0] * (((t34 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t113)))) + (t38 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t114))))) + (t115 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t116)))))))) + (t3 * (k.c[7] * t113))) - (t2 * ((k.c[19] * t114) + (k.c[18] * t116)))) - (t109 * t110)) - (t111 * t112));
-                        v_pd3 := t117;
-                        IF NOT (v_pd3 > k.c[65]) THEN
+                        t53 := (((-0.5) * (t37 - t11)) - (0.8660254037844386 * (t4 + t35)));
+                        t54 := (t40 + t14);
+                        t55 := ((t2 * t53) - (t3 * t54));
+                        t56 := (t55 * t45);
+                        t117 := (t38 * t56);
+                        t118 := (t42 * t56);
+                        t119 := (-t60);
+                        t120 := (t119 * t56);
+                        t113 := (((t55 * (k.c[0] * (((t38 * t87) + (t42 * t89)) - (t60 * t91)))) + (t3 * t92)) - (t2 * (t95 + t96)));
+                        t114 := (t113 * t94);
+                        t115 := ((((t55 * (k.c[0] * (((t38 * t100) + (t42 * t103)) - (t60 * t105)))) + (t3 * t106)) - (t2 * (t107 + t108))) - (t97 * t114));
+                        t110 := (1.0 / t109);
+                        t116 := (t110 * t115);
+                        t121 := (((((k.c[22] + (t55 * (k.c[0] * (((t38 * (t28 * ((t3 * k.c[7]) + (k.c[17] * t117)))) + (t42 * (t28 * ((t2 * k.c[23]) + (k.c[17] * t118))))) + (t119 * (t28 * ((t2 * k.c[21]) + (k.c[17] * t120)))))))) + (t3 * (k.c[7] * t117))) - (t2 * ((k.c[19] * t118) + (k.c[18] * t120)))) - (t113 * t114)) - (t115 * t116));
+                        v_pd3 := t121;
+                        IF NOT (v_pd3 > k.c[66]) THEN
                             status := DELTA_ESINGULAR;
                         ELSE
-                            t43 := (thd[0] * t42);
-                            t48 := (thd[1] * t47);
-                            t53 := (thd[2] * t52);
-                            t54 := (((t39 * t43) - (t37 * t48)) + (t38 * t53));
-                            t58 := (((t57 * t43) + (t55 * t48)) - (t56 * t53));
-                            t59 := (((t35 * t43) + (t32 * t48)) + (t34 * t53));
-                            t60 := (((t54 * t54) + (t58 * t58)) + (t59 * t59));
-                            t61 := (thd[0] * ((2.0 * ((t1 * t59) + (t0 * t58))) + (thd[0] * ((k.c[0] + (t1 * t33)) + (t0 * t36)))));
-                            t62 := (t60 + (k.c[0] * t61));
-                            t63 := (0.8660254037844386 * t54);
-                            t64 := (0.5 * t58);
-                            t65 := (thd[1] * ((2.0 * ((t6 * t59) + (t5 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t6 * t44)) + (t5 * t45)))));
-                            t66 := (t60 + (k.c[0] * t65));
-                            t67 := (thd[2] * ((2.0 * ((t3 * t59) - (t2 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t3 * t49)) + (t2 * t50)))));
-                            t68 := (t60 + (k.c[0] * t67));
-                            t69 := (t28 * (((t35 * t62) + (t32 * t66)) + (t34 * t68)));
-                            t70 := ((k.c[7] * t69) - k.c[8]);
-                            t71 := (t28 * (((t57 * t62) + (t55 * t66)) - (t56 * t68)));
-                            t72 := (thd[0] * thd[0]);
-                            t73 := (thd[2] * thd[2]);
-                            t74 := (t3 * t73);
-                            t75 := (thd[1] * thd[1]);
-                            t76 := (t6 * t75);
-                            t77 := (((k.c[7] * (t1 * t72)) + ((k.c[17] * t71) - (k.c[18] * (t74 + t76)))) - h_ext[0]);
-                            t78 := (t28 * (((t39 * t62) - (t37 * t66)) + (t38 * t68)));
-                            t79 := (((k.c[17] * t78) - (k.c[19] * (t74 - t76))) - h_ext[1]);
-                            t80 := (((k.c[20] - (k.c[7] * ((t2 * t73) + ((t5 * t75) + (t0 * t72))))) + (k.c[17] * t69)) - h_ext[2]);
-                            t81 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t70) + (k.c[7] * (t0 * t71))) + (t42 * (((t57 * t77) + (t39 * t79)) + (t35 * t80))))));
-                            t107 := (k.c[21] * t71);
-                            t108 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t107 + (k.c[19] * t78))) + (t6 * t70)) + (t47 * (((t55 * t77) - (t37 * t79)) + (t32 * t80)))))) - (t81 * t94));
-                            t118 := ((1.0 / t117) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t107 + (k.c[23] * t78))) + (t3 * t70)) + (t52 * (((t38 * t79) - (t56 * t77)) + (t34 * t80)))))) - (t81 * t110)) - (t112 * t108)));
-                            t119 := ((t106 * t108) - (t112 * t118));
-                            t120 := (((t81 * t90) - (t94 * t119)) - (t110 * t118));
-                            v_acc1 := t120;
-                            v_acc2 := t119;
-                            v_acc3 := t118;
+                            t47 := (thd[0] * t46);
+                            t52 := (thd[1] * t51);
+                            t57 := (thd[2] * t56);
+                            t58 := (((t43 * t47) - (t41 * t52)) + (t42 * t57));
+                            t62 := (((t61 * t47) + (t59 * t52)) - (t60 * t57));
+                            t63 := (((t39 * t47) + (t36 * t52)) + (t38 * t57));
+                            t64 := (((t58 * t58) + (t62 * t62)) + (t63 * t63));
+                            t65 := (thd[0] * ((2.0 * ((t1 * t63) + (t0 * t62))) + (thd[0] * ((k.c[0] + (t1 * t37)) + (t0 * t40)))));
+                            t66 := (t64 + (k.c[0] * t65));
+                            t67 := (0.8660254037844386 * t58);
+                            t68 := (0.5 * t62);
+                            t69 := (thd[1] * ((2.0 * ((t6 * t63) + (t5 * (t67 - t68)))) + (thd[1] * ((k.c[0] + (t6 * t48)) + (t5 * t49)))));
+                            t70 := (t64 + (k.c[0] * t69));
+                            t71 := (thd[2] * ((2.0 * ((t3 * t63) - (t2 * (t68 + t67)))) + (thd[2] * ((k.c[0] + (t3 * t53)) + (t2 * t54)))));
+                            t72 := (t64 + (k.c[0] * t71));
+                            t73 := (t28 * (((t39 * t66) + (t36 * t70)) + (t38 * t72)));
+                            t74 := ((k.c[7] * t73) - k.c[8]);
+                            t75 := (t28 * (((t61 * t66) + (t59 * t70)) - (t60 * t72)));
+                            t76 := (thd[0] * thd[0]);
+                            t77 := (thd[2] * thd[2]);
+                            t78 := (t3 * t77);
+                            t79 := (thd[1] * thd[1]);
+                            t80 := (t6 * t79);
+                            t81 := (((k.c[7] * (t1 * t76)) + ((k.c[17] * t75) - (k.c[18] * (t78 + t80)))) - h_ext[0]);
+                            t82 := (t28 * (((t43 * t66) - (t41 * t70)) + (t42 * t72)));
+                            t83 := (((k.c[17] * t82) - (k.c[19] * (t78 - t80))) - h_ext[1]);
+                            t84 := (((k.c[20] - (k.c[7] * ((t2 * t77) + ((t5 * t79) + (t0 * t76))))) + (k.c[17] * t73)) - h_ext[2]);
+                            t85 := (tau[0] - (((thd[0] * k.c[1]) + (k.c[4] * delta_sign(thd[0]))) + (((t1 * t74) + (k.c[7] * (t0 * t75))) + (t46 * (((t61 * t81) + (t43 * t83)) + (t39 * t84))))));
+                            t111 := (k.c[21] * t75);
+                            t112 := ((tau[1] - (((thd[1] * k.c[2]) + (k.c[5] * delta_sign(thd[1]))) + (((t5 * (t111 + (k.c[19] * t82))) + (t6 * t74)) + (t51 * (((t59 * t81) - (t41 * t83)) + (t36 * t84)))))) - (t85 * t98));
+                            t122 := ((1.0 / t121) * (((tau[2] - (((thd[2] * k.c[3]) + (k.c[6] * delta_sign(thd[2]))) + (((t2 * (t111 + (k.c[23] * t82))) + (t3 * t74)) + (t56 * (((t42 * t83) - (t60 * t81)) + (t38 * t84)))))) - (t85 * t114)) - (t116 * t112)));
+                            t123 := ((t110 * t112) - (t116 * t122));
+                            t124 := (((t85 * t94) - (t98 * t123)) - (t114 * t122));
+                            v_acc1 := t124;
+                            v_acc2 := t123;
+                            v_acc3 := t122;
                             IF NOT (delta_finite(v_acc1) AND delta_finite(v_acc2) AND delta_finite(v_acc3)) THEN
                                 status := DELTA_EINVAL;
                             ELSE
@@ -1411,18 +1432,18 @@ ELSE
                                 thdd[1] := v_acc2;
                                 thdd[2] := v_acc3;
                                 IF with_state THEN
-                                    t121 := (t60 + (k.c[0] * (t61 + (t40 * t120))));
-                                    t122 := (t60 + (k.c[0] * (t65 + (t46 * t119))));
-                                    t123 := (t60 + (k.c[0] * (t67 + (t51 * t118))));
-                                    x_out[0] := ((k.c[26] + t8) + t33);
-                                    x_out[1] := t31;
-                                    x_out[2] := ((k.c[29] * t0) - t36);
-                                    xd_out[0] := t58;
-                                    xd_out[1] := t54;
-                                    xd_out[2] := t59;
-                                    xdd_out[0] := (t28 * (((t57 * t121) + (t55 * t122)) + (t115 * t123)));
-                                    xdd_out[1] := (t28 * (((t39 * t121) + (t97 * t122)) + (t38 * t123)));
-                                    xdd_out[2] := (t28 * (((t35 * t121) + (t32 * t122)) + (t34 * t123)));
+                                    t125 := (t64 + (k.c[0] * (t65 + (t44 * t124))));
+                                    t126 := (t64 + (k.c[0] * (t69 + (t50 * t123))));
+                                    t127 := (t64 + (k.c[0] * (t71 + (t55 * t122))));
+                                    x_out[0] := ((k.c[26] + t8) + t37);
+                                    x_out[1] := t35;
+                                    x_out[2] := ((k.c[30] * t0) - t40);
+                                    xd_out[0] := t62;
+                                    xd_out[1] := t58;
+                                    xd_out[2] := t63;
+                                    xdd_out[0] := (t28 * (((t61 * t125) + (t59 * t126)) + (t119 * t127)));
+                                    xdd_out[1] := (t28 * (((t43 * t125) + (t101 * t126)) + (t42 * t127)));
+                                    xdd_out[2] := (t28 * (((t39 * t125) + (t36 * t126)) + (t38 * t127)));
                                 END_IF
                             END_IF
                         END_IF
@@ -1436,7 +1457,7 @@ delta_f_forward_joint_ext := status;
 END_FUNCTION
 
 (* M_f (full): mass_joint The joint-space mass matrix A = d tau / d thdd at joint angles th.
-   Operations per evaluation: 257 (input checks 2 more). *)
+   Operations per evaluation: 262 (input checks 2 more). *)
 FUNCTION delta_f_mass_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1455,8 +1476,9 @@ VAR
     t48, t49, t50, t51, t52, t53, t54, t55 : LREAL;
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
-    t72, t73, t74, v_a11, v_a12, v_a13, v_a21, v_a22 : LREAL;
-    v_a23, v_a31, v_a32, v_a33, v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
+    t72, t73, t74, t75, t76, t77, t78, v_a11 : LREAL;
+    v_a12, v_a13, v_a21, v_a22, v_a23, v_a31, v_a32, v_a33 : LREAL;
+    v_fk_disc, v_gram_z, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1469,98 +1491,102 @@ ELSE
     t1 := COS(th[0]);
     t2 := SIN(th[2]);
     t3 := COS(th[2]);
-    t5 := SIN(th[1]);
-    t6 := COS(th[1]);
+    t6 := SIN(th[1]);
+    t7 := COS(th[1]);
     t4 := (k.c[12] + (t3 * k.c[14]));
-    t7 := (t6 * k.c[16]);
-    t8 := (k.c[27] - (k.c[0] * t1));
-    t9 := (k.c[12] + (t6 * k.c[14]));
-    t10 := (t8 - (t3 * k.c[16]));
-    t11 := ((t4 * (t7 - t8)) - (t9 * t10));
-    t23 := (t11 * t11);
-    t16 := (k.c[0] * (t0 - t2));
-    t14 := (k.c[0] * (t0 - t5));
-    t19 := ((t9 * t16) + (t4 * t14));
-    t13 := (t8 - t7);
-    t20 := ((t14 * t10) - (t13 * t16));
-    t24 := (((t19 * t19) + (t20 * t20)) + t23);
-    v_gram_z := (t23 * t24);
-    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-        status := DELTA_ESINGULAR;
+    t8 := (t7 * k.c[16]);
+    t5 := (k.c[27] - (k.c[0] * t1));
+    t10 := (k.c[12] + (t7 * k.c[14]));
+    t13 := (t5 - (t3 * k.c[16]));
+    t18 := ((t4 * (t8 - t5)) - (t10 * t13));
+    t25 := (t18 * t18);
+    t14 := (k.c[0] * (t0 - t2));
+    t11 := (k.c[0] * (t0 - t6));
+    t21 := ((t10 * t14) + (t4 * t11));
+    t9 := (t5 - t8);
+    t22 := ((t11 * t13) - (t9 * t14));
+    t26 := (((t21 * t21) + (t22 * t22)) + t25);
+    t12 := (((t9 * t9) + (t10 * t10)) + (t11 * t11));
+    t15 := (((t13 * t13) + (t4 * t4)) + (t14 * t14));
+    t16 := ((t4 * t12) + (t10 * t15));
+    t23 := ((t9 * t15) - (t13 * t12));
+    t17 := (-t16);
+    t27 := ((t22 * t17) - (t21 * t23));
+    t28 := ((t25 * ((t26 * k.c[28]) - ((t16 * t16) + (t23 * t23)))) - (t27 * t27));
+    v_fk_disc := t28;
+    IF NOT (v_fk_disc >= 0.0) THEN
+        status := DELTA_EUNREACHABLE;
     ELSE
-        t12 := (0.5 / t11);
-        t15 := (((t13 * t13) + (t9 * t9)) + (t14 * t14));
-        t17 := (((t10 * t10) + (t4 * t4)) + (t16 * t16));
-        t18 := (t12 * (-((t4 * t15) + (t9 * t17))));
-        t21 := (t12 * ((t13 * t17) - (t10 * t15)));
-        t22 := ((t19 * t18) + (t20 * t21));
-        t25 := ((t22 * t22) - (t24 * (((t18 * t18) + (t21 * t21)) - k.c[24])));
-        v_fk_disc := t25;
-        IF NOT (v_fk_disc >= 0.0) THEN
-            status := DELTA_EUNREACHABLE;
+        v_gram_z := (t25 * t26);
+        IF NOT (ABS(v_gram_z) > k.c[63]) THEN
+            status := DELTA_ESINGULAR;
         ELSE
-            t26 := (delta_sign(t11) * SQRT(t25));
-            v_det_phi_x := (-t26);
-            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+            t19 := (0.5 / t18);
+            t29 := SQRT(t28);
+            t30 := (t19 * t29);
+            v_det_phi_x := (-t30);
+            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                 status := DELTA_ESINGULAR;
             ELSE
-                t27 := ((t22 + t26) * (1.0 / t24));
-                t28 := (t19 * t27);
-                t29 := (t18 - t28);
-                t30 := (t11 * t27);
-                t31 := ((t0 * t29) - (t1 * t30));
-                t32 := (t21 - (t20 * t27));
-                t33 := ((t4 * (t28 - t18)) - (t10 * t32));
-                t34 := ((t13 * t32) - (t9 * t29));
-                t35 := ((t11 - t33) - t34);
-                t36 := (t26 * (1.0 / t25));
-                t37 := (k.c[0] * t36);
-                t38 := (t31 * t37);
-                t39 := (t35 * t38);
-                t40 := (t36 * ((t1 * k.c[7]) + (k.c[17] * t39)));
-                t41 := ((t10 * t30) + (t16 * t29));
-                t42 := ((t14 * t29) + (t13 * t30));
-                t43 := ((t20 + t41) - t42);
-                t44 := (t43 * t38);
-                t45 := (t36 * (k.c[17] * t44));
-                t46 := ((t16 * t32) - (t4 * t30));
-                t47 := ((t9 * t30) + (t14 * t32));
-                t48 := ((t19 - t46) + t47);
-                t49 := (t48 * t38);
-                t50 := (t36 * ((t0 * k.c[7]) + (k.c[17] * t49)));
-                t51 := (k.c[7] * t39);
-                t52 := ((t5 * ((0.8660254037844386 * (t32 - t9)) - (0.5 * (t29 - t13)))) - (t6 * (t30 + t14)));
-                t53 := (k.c[19] * t44);
-                t54 := (k.c[18] * t49);
-                t55 := (((t52 * (k.c[0] * (((t33 * t40) - (t41 * t45)) + (t46 * t50)))) + (t6 * t51)) + (t5 * (t53 - t54)));
-                t56 := ((t2 * (((-0.5) * (t29 - t10)) - (0.8660254037844386 * (t4 + t32)))) - (t3 * (t30 + t16)));
-                t57 := (((t56 * (k.c[0] * (((t34 * t40) + (t42 * t45)) - (t47 * t50)))) + (t3 * t51)) - (t2 * (t53 + t54)));
-                t58 := (t52 * t37);
-                t59 := (t33 * t58);
-                t60 := (t36 * ((t6 * k.c[7]) + (k.c[17] * t59)));
-                t61 := (-t41);
-                t62 := (t61 * t58);
-                t63 := (t36 * ((t5 * k.c[19]) + (k.c[17] * t62)));
-                t64 := (t46 * t58);
-                t65 := (t36 * ((t5 * k.c[21]) + (k.c[17] * t64)));
-                t66 := (k.c[7] * t59);
-                t67 := (k.c[19] * t62);
-                t68 := (k.c[18] * t64);
-                t69 := (((t56 * (k.c[0] * (((t34 * t60) + (t42 * t63)) - (t47 * t65)))) + (t3 * t66)) - (t2 * (t67 + t68)));
-                t70 := (t56 * t37);
-                t71 := (t34 * t70);
-                t72 := (t42 * t70);
-                t73 := (-t47);
-                t74 := (t73 * t70);
-                v_a11 := (((k.c[9] + (t31 * (k.c[0] * (((t35 * t40) + (t43 * t45)) + (t48 * t50))))) + (t1 * t51)) + (t0 * (k.c[7] * t49)));
-                v_a12 := t55;
-                v_a13 := t57;
-                v_a21 := t55;
-                v_a22 := (((k.c[22] + (t52 * (k.c[0] * (((t33 * t60) + (t61 * t63)) + (t46 * t65))))) + (t6 * t66)) + (t5 * (t67 - t68)));
-                v_a23 := t69;
-                v_a31 := t57;
-                v_a32 := t69;
-                v_a33 := (((k.c[22] + (t56 * (k.c[0] * (((t34 * (t36 * ((t3 * k.c[7]) + (k.c[17] * t71)))) + (t42 * (t36 * ((t2 * k.c[23]) + (k.c[17] * t72))))) + (t73 * (t36 * ((t2 * k.c[21]) + (k.c[17] * t74)))))))) + (t3 * (k.c[7] * t71))) - (t2 * ((k.c[19] * t72) + (k.c[18] * t74))));
+                t20 := (t17 * t19);
+                t24 := (t23 * t19);
+                t31 := ((((t21 * t20) + (t22 * t24)) + t30) * (1.0 / t26));
+                t32 := (t21 * t31);
+                t33 := (t20 - t32);
+                t34 := (t18 * t31);
+                t35 := ((t0 * t33) - (t1 * t34));
+                t36 := (t24 - (t22 * t31));
+                t37 := ((t4 * (t32 - t20)) - (t13 * t36));
+                t38 := ((t9 * t36) - (t10 * t33));
+                t39 := ((t18 - t37) - t38);
+                t40 := ((t29 * (1.0 / t28)) * (t18 + t18));
+                t41 := (k.c[0] * t40);
+                t42 := (t35 * t41);
+                t43 := (t39 * t42);
+                t44 := (t40 * ((t1 * k.c[7]) + (k.c[17] * t43)));
+                t45 := ((t13 * t34) + (t14 * t33));
+                t46 := ((t11 * t33) + (t9 * t34));
+                t47 := ((t22 + t45) - t46);
+                t48 := (t47 * t42);
+                t49 := (t40 * (k.c[17] * t48));
+                t50 := ((t14 * t36) - (t4 * t34));
+                t51 := ((t10 * t34) + (t11 * t36));
+                t52 := ((t21 - t50) + t51);
+                t53 := (t52 * t42);
+                t54 := (t40 * ((t0 * k.c[7]) + (k.c[17] * t53)));
+                t55 := (k.c[7] * t43);
+                t56 := ((t6 * ((0.8660254037844386 * (t36 - t10)) - (0.5 * (t33 - t9)))) - (t7 * (t34 + t11)));
+                t57 := (k.c[19] * t48);
+                t58 := (k.c[18] * t53);
+                t59 := (((t56 * (k.c[0] * (((t37 * t44) - (t45 * t49)) + (t50 * t54)))) + (t7 * t55)) + (t6 * (t57 - t58)));
+                t60 := ((t2 * (((-0.5) * (t33 - t13)) - (0.8660254037844386 * (t4 + t36)))) - (t3 * (t34 + t14)));
+                t61 := (((t60 * (k.c[0] * (((t38 * t44) + (t46 * t49)) - (t51 * t54)))) + (t3 * t55)) - (t2 * (t57 + t58)));
+                t62 := (t56 * t41);
+                t63 := (t37 * t62);
+                t64 := (t40 * ((t7 * k.c[7]) + (k.c[17] * t63)));
+                t65 := (-t45);
+                t66 := (t65 * t62);
+                t67 := (t40 * ((t6 * k.c[19]) + (k.c[17] * t66)));
+                t68 := (t50 * t62);
+                t69 := (t40 * ((t6 * k.c[21]) + (k.c[17] * t68)));
+                t70 := (k.c[7] * t63);
+                t71 := (k.c[19] * t66);
+                t72 := (k.c[18] * t68);
+                t73 := (((t60 * (k.c[0] * (((t38 * t64) + (t46 * t67)) - (t51 * t69)))) + (t3 * t70)) - (t2 * (t71 + t72)));
+                t74 := (t60 * t41);
+                t75 := (t38 * t74);
+                t76 := (t46 * t74);
+                t77 := (-t51);
+                t78 := (t77 * t74);
+                v_a11 := (((k.c[9] + (t35 * (k.c[0] * (((t39 * t44) + (t47 * t49)) + (t52 * t54))))) + (t1 * t55)) + (t0 * (k.c[7] * t53)));
+                v_a12 := t59;
+                v_a13 := t61;
+                v_a21 := t59;
+                v_a22 := (((k.c[22] + (t56 * (k.c[0] * (((t37 * t64) + (t65 * t67)) + (t50 * t69))))) + (t7 * t70)) + (t6 * (t71 - t72)));
+                v_a23 := t73;
+                v_a31 := t61;
+                v_a32 := t73;
+                v_a33 := (((k.c[22] + (t60 * (k.c[0] * (((t38 * (t40 * ((t3 * k.c[7]) + (k.c[17] * t75)))) + (t46 * (t40 * ((t2 * k.c[23]) + (k.c[17] * t76))))) + (t77 * (t40 * ((t2 * k.c[21]) + (k.c[17] * t78)))))))) + (t3 * (k.c[7] * t75))) - (t2 * ((k.c[19] * t76) + (k.c[18] * t78))));
                 IF NOT (delta_finite(v_a11) AND delta_finite(v_a12) AND delta_finite(v_a13) AND delta_finite(v_a21) AND delta_finite(v_a22) AND delta_finite(v_a23) AND delta_finite(v_a31) AND delta_finite(v_a32) AND delta_finite(v_a33)) THEN
                     status := DELTA_EINVAL;
                 ELSE
@@ -1582,7 +1608,7 @@ delta_f_mass_joint := status;
 END_FUNCTION
 
 (* M_f (full): energy_joint The kinetic and potential energy of the model at joint angles and rates.
-   Operations per evaluation: 277 (input checks 2 more). *)
+   Operations per evaluation: 282 (input checks 2 more). *)
 FUNCTION delta_f_energy_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1603,8 +1629,8 @@ VAR
     t56, t57, t58, t59, t60, t61, t62, t63 : LREAL;
     t64, t65, t66, t67, t68, t69, t70, t71 : LREAL;
     t72, t73, t74, t75, t76, t77, t78, t79 : LREAL;
-    t80, t81, t82, t83, t84, t85, v_kinetic, v_potential : LREAL;
-    v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
+    t80, t81, t82, t83, t84, t85, t86, t87 : LREAL;
+    t88, t89, v_kinetic, v_potential, v_fk_disc, v_gram_z, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1625,7 +1651,7 @@ ELSE
     t17 := (k.c[12] + (t4 * k.c[14]));
     t10 := (t7 - (t9 * k.c[16]));
     t18 := ((t16 * (t11 - t7)) - (t17 * t10));
-    t26 := (t18 * t18);
+    t28 := (t18 * t18);
     t2 := (k.c[0] * t0);
     t13 := (k.c[0] * t8);
     t14 := (t2 - t13);
@@ -1634,85 +1660,89 @@ ELSE
     t19 := ((t17 * t14) + (t16 * t6));
     t12 := (t7 - t11);
     t15 := ((t6 * t10) - (t12 * t14));
-    t27 := (((t19 * t19) + (t15 * t15)) + t26);
-    v_gram_z := (t26 * t27);
-    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-        status := DELTA_ESINGULAR;
+    t29 := (((t19 * t19) + (t15 * t15)) + t28);
+    t20 := (((t12 * t12) + (t17 * t17)) + (t6 * t6));
+    t21 := (((t10 * t10) + (t16 * t16)) + (t14 * t14));
+    t22 := ((t16 * t20) + (t17 * t21));
+    t26 := ((t12 * t21) - (t10 * t20));
+    t23 := (-t22);
+    t30 := ((t15 * t23) - (t19 * t26));
+    t31 := ((t28 * ((t29 * k.c[28]) - ((t22 * t22) + (t26 * t26)))) - (t30 * t30));
+    v_fk_disc := t31;
+    IF NOT (v_fk_disc >= 0.0) THEN
+        status := DELTA_EUNREACHABLE;
     ELSE
-        t20 := (0.5 / t18);
-        t21 := (((t12 * t12) + (t17 * t17)) + (t6 * t6));
-        t22 := (((t10 * t10) + (t16 * t16)) + (t14 * t14));
-        t23 := (t20 * (-((t16 * t21) + (t17 * t22))));
-        t24 := (t20 * ((t12 * t22) - (t10 * t21)));
-        t25 := ((t19 * t23) + (t15 * t24));
-        t28 := ((t25 * t25) - (t27 * (((t23 * t23) + (t24 * t24)) - k.c[24])));
-        v_fk_disc := t28;
-        IF NOT (v_fk_disc >= 0.0) THEN
-            status := DELTA_EUNREACHABLE;
+        v_gram_z := (t28 * t29);
+        IF NOT (ABS(v_gram_z) > k.c[63]) THEN
+            status := DELTA_ESINGULAR;
         ELSE
-            t29 := (delta_sign(t18) * SQRT(t28));
-            v_det_phi_x := (-t29);
-            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+            t24 := (0.5 / t18);
+            t32 := SQRT(t31);
+            t33 := (t24 * t32);
+            v_det_phi_x := (-t33);
+            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                 status := DELTA_ESINGULAR;
             ELSE
-                t30 := ((t25 + t29) * (1.0 / t27));
-                t31 := (t18 * t30);
-                t32 := (t19 * t30);
-                t33 := (t23 - t32);
-                t34 := ((t10 * t31) + (t14 * t33));
-                t35 := ((t6 * t33) + (t12 * t31));
-                t36 := (k.c[0] * (t29 * (1.0 / t28)));
-                t37 := (thd[0] * (((t0 * t33) - (t1 * t31)) * t36));
-                t38 := (t24 - (t15 * t30));
-                t39 := (thd[1] * (((t3 * ((0.8660254037844386 * (t38 - t17)) - (0.5 * (t33 - t12)))) - (t4 * (t31 + t6))) * t36));
-                t40 := (thd[2] * (((t8 * (((-0.5) * (t33 - t10)) - (0.8660254037844386 * (t16 + t38)))) - (t9 * (t31 + t14))) * t36));
-                t41 := (((((t15 + t34) - t35) * t37) - (t34 * t39)) + (t35 * t40));
-                t42 := ((t14 * t38) - (t16 * t31));
-                t43 := ((t17 * t31) + (t6 * t38));
-                t44 := (((((t19 - t42) + t43) * t37) + (t42 * t39)) - (t43 * t40));
-                t45 := ((t16 * (t32 - t23)) - (t10 * t38));
-                t46 := ((t12 * t38) - (t17 * t33));
-                t47 := (((((t18 - t45) - t46) * t37) + (t45 * t39)) + (t46 * t40));
-                t48 := (k.c[0] * (thd[0] * t0));
-                t49 := (t48 + t44);
-                t50 := ((k.c[44] * t49) - t48);
-                t51 := (k.c[44] * t41);
-                t52 := (k.c[0] * (thd[0] * t1));
-                t53 := (t52 + t47);
-                t54 := ((k.c[44] * t53) - t52);
-                t55 := (k.c[46] * t49);
-                t56 := (k.c[46] * t41);
-                t57 := (k.c[46] * t53);
-                t58 := (thd[1] * t3);
-                t59 := (t58 * k.c[16]);
-                t60 := (t44 - t59);
-                t61 := (t59 + (k.c[44] * t60));
-                t62 := (t58 * k.c[14]);
-                t63 := (t62 + t41);
-                t64 := ((k.c[44] * t63) - t62);
-                t65 := (k.c[0] * (thd[1] * t4));
-                t66 := (t65 + t47);
-                t67 := ((k.c[44] * t66) - t65);
-                t68 := (k.c[46] * t60);
-                t69 := (k.c[46] * t63);
-                t70 := (k.c[46] * t66);
-                t71 := (thd[2] * t8);
-                t72 := (t71 * k.c[16]);
-                t73 := (t44 - t72);
-                t74 := (t72 + (k.c[44] * t73));
-                t75 := (t71 * k.c[14]);
-                t76 := (t41 - t75);
-                t77 := (t75 + (k.c[44] * t76));
-                t78 := (k.c[0] * (thd[2] * t9));
-                t79 := (t78 + t47);
-                t80 := ((k.c[44] * t79) - t78);
-                t81 := (k.c[46] * t73);
-                t82 := (k.c[46] * t76);
-                t83 := (k.c[46] * t79);
-                t84 := (t2 + t31);
-                t85 := (-t84);
-                v_kinetic := ((((((((thd[2] * (thd[2] * k.c[40])) + ((thd[1] * (thd[1] * k.c[40])) + ((thd[0] * (thd[0] * k.c[40])) + (k.c[42] * (((t41 * t41) + (t44 * t44)) + (t47 * t47)))))) + (k.c[43] * (((t50 * t50) + (t51 * t51)) + (t54 * t54)))) + (k.c[45] * (((t55 * t55) + (t56 * t56)) + (t57 * t57)))) + (k.c[43] * (((t61 * t61) + (t64 * t64)) + (t67 * t67)))) + (k.c[45] * (((t68 * t68) + (t69 * t69)) + (t70 * t70)))) + (k.c[43] * (((t74 * t74) + (t77 * t77)) + (t80 * t80)))) + (k.c[45] * (((t81 * t81) + (t82 * t82)) + (t83 * t83))));
-                v_potential := (k.c[38] * (((((((k.c[41] * t85) - (k.c[39] * t0)) + (k.c[37] * ((k.c[44] * (t2 - t84)) - t2))) - (k.c[39] * t3)) + (k.c[37] * ((k.c[44] * (t5 + t85)) - t5))) - (k.c[39] * t8)) + (k.c[37] * ((k.c[44] * (t13 + t85)) - t13))));
+                t25 := (t23 * t24);
+                t27 := (t26 * t24);
+                t34 := ((((t19 * t25) + (t15 * t27)) + t33) * (1.0 / t29));
+                t35 := (t18 * t34);
+                t36 := (t19 * t34);
+                t37 := (t25 - t36);
+                t38 := ((t10 * t35) + (t14 * t37));
+                t39 := ((t6 * t37) + (t12 * t35));
+                t40 := (k.c[0] * ((t32 * (1.0 / t31)) * (t18 + t18)));
+                t41 := (thd[0] * (((t0 * t37) - (t1 * t35)) * t40));
+                t42 := (t27 - (t15 * t34));
+                t43 := (thd[1] * (((t3 * ((0.8660254037844386 * (t42 - t17)) - (0.5 * (t37 - t12)))) - (t4 * (t35 + t6))) * t40));
+                t44 := (thd[2] * (((t8 * (((-0.5) * (t37 - t10)) - (0.8660254037844386 * (t16 + t42)))) - (t9 * (t35 + t14))) * t40));
+                t45 := (((((t15 + t38) - t39) * t41) - (t38 * t43)) + (t39 * t44));
+                t46 := ((t14 * t42) - (t16 * t35));
+                t47 := ((t17 * t35) + (t6 * t42));
+                t48 := (((((t19 - t46) + t47) * t41) + (t46 * t43)) - (t47 * t44));
+                t49 := ((t16 * (t36 - t25)) - (t10 * t42));
+                t50 := ((t12 * t42) - (t17 * t37));
+                t51 := (((((t18 - t49) - t50) * t41) + (t49 * t43)) + (t50 * t44));
+                t52 := (k.c[0] * (thd[0] * t0));
+                t53 := (t52 + t48);
+                t54 := ((k.c[45] * t53) - t52);
+                t55 := (k.c[45] * t45);
+                t56 := (k.c[0] * (thd[0] * t1));
+                t57 := (t56 + t51);
+                t58 := ((k.c[45] * t57) - t56);
+                t59 := (k.c[47] * t53);
+                t60 := (k.c[47] * t45);
+                t61 := (k.c[47] * t57);
+                t62 := (thd[1] * t3);
+                t63 := (t62 * k.c[16]);
+                t64 := (t48 - t63);
+                t65 := (t63 + (k.c[45] * t64));
+                t66 := (t62 * k.c[14]);
+                t67 := (t66 + t45);
+                t68 := ((k.c[45] * t67) - t66);
+                t69 := (k.c[0] * (thd[1] * t4));
+                t70 := (t69 + t51);
+                t71 := ((k.c[45] * t70) - t69);
+                t72 := (k.c[47] * t64);
+                t73 := (k.c[47] * t67);
+                t74 := (k.c[47] * t70);
+                t75 := (thd[2] * t8);
+                t76 := (t75 * k.c[16]);
+                t77 := (t48 - t76);
+                t78 := (t76 + (k.c[45] * t77));
+                t79 := (t75 * k.c[14]);
+                t80 := (t45 - t79);
+                t81 := (t79 + (k.c[45] * t80));
+                t82 := (k.c[0] * (thd[2] * t9));
+                t83 := (t82 + t51);
+                t84 := ((k.c[45] * t83) - t82);
+                t85 := (k.c[47] * t77);
+                t86 := (k.c[47] * t80);
+                t87 := (k.c[47] * t83);
+                t88 := (t2 + t35);
+                t89 := (-t88);
+                v_kinetic := ((((((((thd[2] * (thd[2] * k.c[41])) + ((thd[1] * (thd[1] * k.c[41])) + ((thd[0] * (thd[0] * k.c[41])) + (k.c[43] * (((t45 * t45) + (t48 * t48)) + (t51 * t51)))))) + (k.c[44] * (((t54 * t54) + (t55 * t55)) + (t58 * t58)))) + (k.c[46] * (((t59 * t59) + (t60 * t60)) + (t61 * t61)))) + (k.c[44] * (((t65 * t65) + (t68 * t68)) + (t71 * t71)))) + (k.c[46] * (((t72 * t72) + (t73 * t73)) + (t74 * t74)))) + (k.c[44] * (((t78 * t78) + (t81 * t81)) + (t84 * t84)))) + (k.c[46] * (((t85 * t85) + (t86 * t86)) + (t87 * t87))));
+                v_potential := (k.c[39] * (((((((k.c[42] * t89) - (k.c[40] * t0)) + (k.c[38] * ((k.c[45] * (t2 - t88)) - t2))) - (k.c[40] * t3)) + (k.c[38] * ((k.c[45] * (t5 + t89)) - t5))) - (k.c[40] * t8)) + (k.c[38] * ((k.c[45] * (t13 + t89)) - t13))));
                 IF NOT (delta_finite(v_kinetic) AND delta_finite(v_potential)) THEN
                     status := DELTA_EINVAL;
                 ELSE
@@ -1727,7 +1757,7 @@ delta_f_energy_joint := status;
 END_FUNCTION
 
 (* M_f (full): regressor_joint The regressor Y of the torques in the standard parameters for a joint-space state: tau_i = sum_k Y[17 i + k] phi_k, columns in the order of delta_runtime::regressor::STANDARD (m0, m_p, m1, m1 a1, m1 a1^2, I1, I3 kr^2, m2, m2 a2, m2 a2^2, I2, fv1..3, fc1..3).
-   Operations per evaluation: 535 (input checks 2 more). *)
+   Operations per evaluation: 540 (input checks 2 more). *)
 FUNCTION delta_f_regressor_joint : INT
 VAR_INPUT
     th : ARRAY[0..2] OF LREAL; (* joint angles below the horizontal (rad) *)
@@ -1755,14 +1785,14 @@ VAR
     t104, t105, t106, t107, t108, t109, t110, t111 : LREAL;
     t112, t113, t114, t115, t116, t117, t118, t119 : LREAL;
     t120, t121, t122, t123, t124, t125, t126, t127 : LREAL;
-    t128, t129, t130, t131, t132, v_y1_1, v_y1_2, v_y1_3 : LREAL;
-    v_y1_4, v_y1_5, v_y1_6, v_y1_7, v_y1_8, v_y1_9, v_y1_10, v_y1_11 : LREAL;
-    v_y1_12, v_y1_13, v_y1_14, v_y1_15, v_y1_16, v_y1_17, v_y2_1, v_y2_2 : LREAL;
-    v_y2_3, v_y2_4, v_y2_5, v_y2_6, v_y2_7, v_y2_8, v_y2_9, v_y2_10 : LREAL;
-    v_y2_11, v_y2_12, v_y2_13, v_y2_14, v_y2_15, v_y2_16, v_y2_17, v_y3_1 : LREAL;
-    v_y3_2, v_y3_3, v_y3_4, v_y3_5, v_y3_6, v_y3_7, v_y3_8, v_y3_9 : LREAL;
-    v_y3_10, v_y3_11, v_y3_12, v_y3_13, v_y3_14, v_y3_15, v_y3_16, v_y3_17 : LREAL;
-    v_gram_z, v_fk_disc, v_det_phi_x : LREAL;
+    t128, t129, t130, t131, t132, t133, t134, t135 : LREAL;
+    t136, v_y1_1, v_y1_2, v_y1_3, v_y1_4, v_y1_5, v_y1_6, v_y1_7 : LREAL;
+    v_y1_8, v_y1_9, v_y1_10, v_y1_11, v_y1_12, v_y1_13, v_y1_14, v_y1_15 : LREAL;
+    v_y1_16, v_y1_17, v_y2_1, v_y2_2, v_y2_3, v_y2_4, v_y2_5, v_y2_6 : LREAL;
+    v_y2_7, v_y2_8, v_y2_9, v_y2_10, v_y2_11, v_y2_12, v_y2_13, v_y2_14 : LREAL;
+    v_y2_15, v_y2_16, v_y2_17, v_y3_1, v_y3_2, v_y3_3, v_y3_4, v_y3_5 : LREAL;
+    v_y3_6, v_y3_7, v_y3_8, v_y3_9, v_y3_10, v_y3_11, v_y3_12, v_y3_13 : LREAL;
+    v_y3_14, v_y3_15, v_y3_16, v_y3_17, v_fk_disc, v_gram_z, v_det_phi_x : LREAL;
 END_VAR
 VAR
     status : INT;
@@ -1784,183 +1814,187 @@ ELSE
     t10 := (k.c[12] + (t4 * k.c[14]));
     t11 := (t9 - (t1 * k.c[16]));
     t12 := ((t2 * (t5 - t9)) - (t10 * t11));
-    t24 := (t12 * t12);
-    t17 := (k.c[0] * (t6 - t0));
-    t15 := (k.c[0] * (t6 - t3));
-    t20 := ((t10 * t17) + (t2 * t15));
-    t14 := (t9 - t5);
-    t21 := ((t15 * t11) - (t14 * t17));
-    t25 := (((t20 * t20) + (t21 * t21)) + t24);
-    v_gram_z := (t24 * t25);
-    IF NOT (ABS(v_gram_z) > k.c[62]) THEN
-        status := DELTA_ESINGULAR;
+    t26 := (t12 * t12);
+    t16 := (k.c[0] * (t6 - t0));
+    t14 := (k.c[0] * (t6 - t3));
+    t22 := ((t10 * t16) + (t2 * t14));
+    t13 := (t9 - t5);
+    t23 := ((t14 * t11) - (t13 * t16));
+    t27 := (((t22 * t22) + (t23 * t23)) + t26);
+    t15 := (((t13 * t13) + (t10 * t10)) + (t14 * t14));
+    t17 := (((t11 * t11) + (t2 * t2)) + (t16 * t16));
+    t18 := ((t2 * t15) + (t10 * t17));
+    t24 := ((t13 * t17) - (t11 * t15));
+    t19 := (-t18);
+    t28 := ((t23 * t19) - (t22 * t24));
+    t29 := ((t26 * ((t27 * k.c[28]) - ((t18 * t18) + (t24 * t24)))) - (t28 * t28));
+    v_fk_disc := t29;
+    IF NOT (v_fk_disc >= 0.0) THEN
+        status := DELTA_EUNREACHABLE;
     ELSE
-        t13 := (0.5 / t12);
-        t16 := (((t14 * t14) + (t10 * t10)) + (t15 * t15));
-        t18 := (((t11 * t11) + (t2 * t2)) + (t17 * t17));
-        t19 := (t13 * (-((t2 * t16) + (t10 * t18))));
-        t22 := (t13 * ((t14 * t18) - (t11 * t16)));
-        t23 := ((t20 * t19) + (t21 * t22));
-        t26 := ((t23 * t23) - (t25 * (((t19 * t19) + (t22 * t22)) - k.c[24])));
-        v_fk_disc := t26;
-        IF NOT (v_fk_disc >= 0.0) THEN
-            status := DELTA_EUNREACHABLE;
+        v_gram_z := (t26 * t27);
+        IF NOT (ABS(v_gram_z) > k.c[63]) THEN
+            status := DELTA_ESINGULAR;
         ELSE
-            t27 := (delta_sign(t12) * SQRT(t26));
-            v_det_phi_x := (-t27);
-            IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+            t20 := (0.5 / t12);
+            t30 := SQRT(t29);
+            t31 := (t20 * t30);
+            v_det_phi_x := (-t31);
+            IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                 status := DELTA_ESINGULAR;
             ELSE
-                t28 := ((t23 + t27) * (1.0 / t25));
-                t29 := (t19 - (t20 * t28));
-                t30 := (t22 - (t21 * t28));
-                t31 := ((t2 * t29) + (t11 * t30));
-                t32 := (-t31);
-                t33 := ((t14 * t30) - (t10 * t29));
-                t34 := ((t12 - t32) - t33);
-                t35 := (t12 * t28);
-                t36 := ((t6 * t29) - (t7 * t35));
-                t37 := (t27 * (1.0 / t26));
-                t38 := (k.c[0] * t37);
-                t39 := (t36 * t38);
-                t40 := (t34 * t39);
-                t41 := ((t11 * t35) + (t17 * t29));
-                t42 := ((t15 * t29) + (t14 * t35));
-                t43 := ((t21 + t41) - t42);
-                t44 := (thd[0] * t39);
-                t45 := ((0.8660254037844386 * (t30 - t10)) - (0.5 * (t29 - t14)));
-                t46 := (t35 + t15);
-                t47 := ((t3 * t45) - (t4 * t46));
-                t48 := (t47 * t38);
-                t49 := (thd[1] * t48);
-                t50 := (((-0.5) * (t29 - t11)) - (0.8660254037844386 * (t2 + t30)));
-                t51 := (t35 + t17);
-                t52 := ((t0 * t50) - (t1 * t51));
-                t53 := (t52 * t38);
-                t54 := (thd[2] * t53);
-                t55 := (((t43 * t44) - (t41 * t49)) + (t42 * t54));
-                t56 := ((t17 * t30) - (t2 * t35));
-                t57 := ((t10 * t35) + (t15 * t30));
-                t58 := ((t20 - t56) + t57);
-                t59 := (((t58 * t44) + (t56 * t49)) - (t57 * t54));
-                t60 := (((t34 * t44) + (t32 * t49)) + (t33 * t54));
-                t61 := (((t55 * t55) + (t59 * t59)) + (t60 * t60));
-                t62 := (t61 + (k.c[0] * ((thd[0] * ((2.0 * ((t7 * t60) + (t6 * t59))) + (thd[0] * ((k.c[0] + (t7 * t29)) + (t6 * t35))))) + (thdd[0] * t36))));
-                t63 := (0.8660254037844386 * t55);
-                t64 := (0.5 * t59);
-                t65 := (t61 + (k.c[0] * ((thd[1] * ((2.0 * ((t4 * t60) + (t3 * (t63 - t64)))) + (thd[1] * ((k.c[0] + (t4 * t45)) + (t3 * t46))))) + (thdd[1] * t47))));
-                t66 := (t61 + (k.c[0] * ((thd[2] * ((2.0 * ((t1 * t60) - (t0 * (t64 + t63)))) + (thd[2] * ((k.c[0] + (t1 * t50)) + (t0 * t51))))) + (thdd[2] * t52))));
-                t67 := (t37 * (((t43 * t62) - (t41 * t65)) + (t42 * t66)));
-                t68 := (t43 * t39);
-                t69 := (t67 * t68);
-                t70 := (t37 * (((t34 * t62) + (t32 * t65)) + (t33 * t66)));
-                t71 := (t37 * (((t58 * t62) + (t56 * t65)) - (t57 * t66)));
-                t72 := (t58 * t39);
-                t73 := ((t70 * t40) + (t71 * t72));
-                t74 := (t69 + t73);
-                t75 := ((k.c[38] * t40) + (0.5 * (2.0 * t74)));
-                t76 := (thdd[1] * t3);
-                t77 := (thd[2] * thd[2]);
-                t78 := ((thdd[2] * t0) + (t1 * t77));
-                t79 := (thd[1] * thd[1]);
-                t80 := (t4 * t79);
-                t81 := ((t76 + t78) + t80);
-                t82 := (t81 * t72);
-                t83 := (thd[0] * thd[0]);
-                t84 := (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t77))) - (t3 * t79))) - (t6 * t83));
-                t85 := ((thdd[0] * t6) + (t7 * t83));
-                t86 := (((thdd[0] * k.c[0]) + (t84 * t40)) + (t85 * t72));
-                t87 := ((t78 - t76) - t80);
-                t88 := (t87 * t68);
-                t89 := (k.c[0] * ((t6 * t71) + (t7 * t70)));
-                t90 := (t69 + (t74 + (t74 + (t73 + t89))));
-                t91 := (k.c[46] * t88);
-                t92 := (k.c[46] * t86);
-                t93 := (k.c[46] * t90);
-                t94 := (k.c[46] * t82);
-                t95 := (t32 * t48);
-                t96 := ((-t41) * t48);
-                t97 := (t67 * t96);
-                t98 := (t56 * t48);
-                t99 := ((t70 * t95) + (t71 * t98));
-                t100 := (t97 + t99);
-                t101 := ((k.c[38] * t95) + (0.5 * (2.0 * t100)));
-                t102 := (t31 * t48);
-                t103 := (t81 * t98);
-                t104 := (thdd[1] * k.c[16]);
-                t105 := (t103 - t104);
-                t106 := ((t84 * t95) + (t85 * t98));
-                t107 := (t87 * t96);
-                t108 := (0.5 * (k.c[0] * (t3 * t71)));
-                t109 := ((0.8660254037844386 * (k.c[0] * (t3 * t67))) + (k.c[0] * (t4 * t70)));
-                t110 := (t97 + (t100 + (t100 + (t99 + (t109 - t108)))));
-                t111 := (k.c[46] * t107);
-                t112 := (k.c[46] * t106);
-                t113 := (k.c[46] * t110);
-                t114 := (t33 * t53);
-                t115 := (t42 * t53);
-                t116 := (t67 * t115);
-                t117 := ((-t57) * t53);
-                t118 := ((t70 * t114) + (t71 * t117));
-                t119 := (t116 + t118);
-                t120 := ((k.c[38] * t114) + (0.5 * (2.0 * t119)));
-                t121 := (t81 * t117);
-                t122 := (thdd[2] * k.c[16]);
-                t123 := (t121 - t122);
-                t124 := ((t84 * t114) + (t85 * t117));
-                t125 := (t87 * t115);
-                t126 := (thdd[2] * k.c[14]);
+                t21 := (t19 * t20);
+                t25 := (t24 * t20);
+                t32 := ((((t22 * t21) + (t23 * t25)) + t31) * (1.0 / t27));
+                t33 := (t21 - (t22 * t32));
+                t34 := (t25 - (t23 * t32));
+                t35 := ((t2 * t33) + (t11 * t34));
+                t36 := (-t35);
+                t37 := ((t13 * t34) - (t10 * t33));
+                t38 := ((t12 - t36) - t37);
+                t39 := (t12 * t32);
+                t40 := ((t6 * t33) - (t7 * t39));
+                t41 := ((t30 * (1.0 / t29)) * (t12 + t12));
+                t42 := (k.c[0] * t41);
+                t43 := (t40 * t42);
+                t44 := (t38 * t43);
+                t45 := ((t11 * t39) + (t16 * t33));
+                t46 := ((t14 * t33) + (t13 * t39));
+                t47 := ((t23 + t45) - t46);
+                t48 := (thd[0] * t43);
+                t49 := ((0.8660254037844386 * (t34 - t10)) - (0.5 * (t33 - t13)));
+                t50 := (t39 + t14);
+                t51 := ((t3 * t49) - (t4 * t50));
+                t52 := (t51 * t42);
+                t53 := (thd[1] * t52);
+                t54 := (((-0.5) * (t33 - t11)) - (0.8660254037844386 * (t2 + t34)));
+                t55 := (t39 + t16);
+                t56 := ((t0 * t54) - (t1 * t55));
+                t57 := (t56 * t42);
+                t58 := (thd[2] * t57);
+                t59 := (((t47 * t48) - (t45 * t53)) + (t46 * t58));
+                t60 := ((t16 * t34) - (t2 * t39));
+                t61 := ((t10 * t39) + (t14 * t34));
+                t62 := ((t22 - t60) + t61);
+                t63 := (((t62 * t48) + (t60 * t53)) - (t61 * t58));
+                t64 := (((t38 * t48) + (t36 * t53)) + (t37 * t58));
+                t65 := (((t59 * t59) + (t63 * t63)) + (t64 * t64));
+                t66 := (t65 + (k.c[0] * ((thd[0] * ((2.0 * ((t7 * t64) + (t6 * t63))) + (thd[0] * ((k.c[0] + (t7 * t33)) + (t6 * t39))))) + (thdd[0] * t40))));
+                t67 := (0.8660254037844386 * t59);
+                t68 := (0.5 * t63);
+                t69 := (t65 + (k.c[0] * ((thd[1] * ((2.0 * ((t4 * t64) + (t3 * (t67 - t68)))) + (thd[1] * ((k.c[0] + (t4 * t49)) + (t3 * t50))))) + (thdd[1] * t51))));
+                t70 := (t65 + (k.c[0] * ((thd[2] * ((2.0 * ((t1 * t64) - (t0 * (t68 + t67)))) + (thd[2] * ((k.c[0] + (t1 * t54)) + (t0 * t55))))) + (thdd[2] * t56))));
+                t71 := (t41 * (((t47 * t66) - (t45 * t69)) + (t46 * t70)));
+                t72 := (t47 * t43);
+                t73 := (t71 * t72);
+                t74 := (t41 * (((t38 * t66) + (t36 * t69)) + (t37 * t70)));
+                t75 := (t41 * (((t62 * t66) + (t60 * t69)) - (t61 * t70)));
+                t76 := (t62 * t43);
+                t77 := ((t74 * t44) + (t75 * t76));
+                t78 := (t73 + t77);
+                t79 := ((k.c[39] * t44) + (0.5 * (2.0 * t78)));
+                t80 := (thdd[1] * t3);
+                t81 := (thd[2] * thd[2]);
+                t82 := ((thdd[2] * t0) + (t1 * t81));
+                t83 := (thd[1] * thd[1]);
+                t84 := (t4 * t83);
+                t85 := ((t80 + t82) + t84);
+                t86 := (t85 * t76);
+                t87 := (thd[0] * thd[0]);
+                t88 := (((thdd[0] * t7) + (((thdd[1] * t4) + ((thdd[2] * t1) - (t0 * t81))) - (t3 * t83))) - (t6 * t87));
+                t89 := ((thdd[0] * t6) + (t7 * t87));
+                t90 := (((thdd[0] * k.c[0]) + (t88 * t44)) + (t89 * t76));
+                t91 := ((t82 - t80) - t84);
+                t92 := (t91 * t72);
+                t93 := (k.c[0] * ((t6 * t75) + (t7 * t74)));
+                t94 := (t73 + (t78 + (t78 + (t77 + t93))));
+                t95 := (k.c[47] * t92);
+                t96 := (k.c[47] * t90);
+                t97 := (k.c[47] * t94);
+                t98 := (k.c[47] * t86);
+                t99 := (t36 * t52);
+                t100 := ((-t45) * t52);
+                t101 := (t71 * t100);
+                t102 := (t60 * t52);
+                t103 := ((t74 * t99) + (t75 * t102));
+                t104 := (t101 + t103);
+                t105 := ((k.c[39] * t99) + (0.5 * (2.0 * t104)));
+                t106 := (t35 * t52);
+                t107 := (t85 * t102);
+                t108 := (thdd[1] * k.c[16]);
+                t109 := (t107 - t108);
+                t110 := ((t88 * t99) + (t89 * t102));
+                t111 := (t91 * t100);
+                t112 := (0.5 * (k.c[0] * (t3 * t75)));
+                t113 := ((0.8660254037844386 * (k.c[0] * (t3 * t71))) + (k.c[0] * (t4 * t74)));
+                t114 := (t101 + (t104 + (t104 + (t103 + (t113 - t112)))));
+                t115 := (k.c[47] * t111);
+                t116 := (k.c[47] * t110);
+                t117 := (k.c[47] * t114);
+                t118 := (t37 * t57);
+                t119 := (t46 * t57);
+                t120 := (t71 * t119);
+                t121 := ((-t61) * t57);
+                t122 := ((t74 * t118) + (t75 * t121));
+                t123 := (t120 + t122);
+                t124 := ((k.c[39] * t118) + (0.5 * (2.0 * t123)));
+                t125 := (t85 * t121);
+                t126 := (thdd[2] * k.c[16]);
                 t127 := (t125 - t126);
-                t128 := ((0.8660254037844386 * (k.c[0] * (t0 * t67))) + (0.5 * (k.c[0] * (t0 * t71))));
-                t129 := (k.c[0] * (t1 * t70));
-                t130 := (t116 + (t119 + (t119 + (t118 + (t129 - t128)))));
-                t131 := (k.c[46] * t124);
-                t132 := (k.c[46] * t130);
-                v_y1_1 := t75;
-                v_y1_2 := t75;
+                t128 := ((t88 * t118) + (t89 * t121));
+                t129 := (t91 * t119);
+                t130 := (thdd[2] * k.c[14]);
+                t131 := (t129 - t130);
+                t132 := ((0.8660254037844386 * (k.c[0] * (t0 * t71))) + (0.5 * (k.c[0] * (t0 * t75))));
+                t133 := (k.c[0] * (t1 * t74));
+                t134 := (t120 + (t123 + (t123 + (t122 + (t133 - t132)))));
+                t135 := (k.c[47] * t128);
+                t136 := (k.c[47] * t134);
+                v_y1_1 := t79;
+                v_y1_2 := t79;
                 v_y1_3 := 0.0;
-                v_y1_4 := (k.c[47] * t7);
+                v_y1_4 := (k.c[48] * t7);
                 v_y1_5 := thdd[0];
                 v_y1_6 := thdd[0];
                 v_y1_7 := thdd[0];
-                v_y1_8 := ((thdd[0] * k.c[30]) - (t7 * k.c[48]));
-                v_y1_9 := (k.c[46] * ((((((k.c[38] * (t40 + (t8 + (t40 + t40)))) + (k.c[16] * t82)) - (k.c[0] * t86)) + (k.c[14] * t88)) - (thdd[0] * k.c[30])) - (2.0 * (0.5 * t89))));
-                v_y1_10 := (0.5 * (k.c[46] * ((((((((t90 * k.c[46]) - (t82 * k.c[51])) + (t86 * k.c[50])) - (t88 * k.c[55])) - (k.c[14] * (2.0 * (0.5 * t91)))) + (k.c[0] * (2.0 * (0.5 * t92)))) + (2.0 * (0.5 * t93))) - (k.c[16] * (2.0 * (0.5 * t94))))));
-                v_y1_11 := (0.5 * ((((k.c[52] * t92) - (k.c[54] * t91)) - (k.c[50] * t94)) + (k.c[49] * t93)));
+                v_y1_8 := ((thdd[0] * k.c[31]) - (t7 * k.c[49]));
+                v_y1_9 := (k.c[47] * ((((((k.c[39] * (t44 + (t8 + (t44 + t44)))) + (k.c[16] * t86)) - (k.c[0] * t90)) + (k.c[14] * t92)) - (thdd[0] * k.c[31])) - (2.0 * (0.5 * t93))));
+                v_y1_10 := (0.5 * (k.c[47] * ((((((((t94 * k.c[47]) - (t86 * k.c[52])) + (t90 * k.c[51])) - (t92 * k.c[56])) - (k.c[14] * (2.0 * (0.5 * t95)))) + (k.c[0] * (2.0 * (0.5 * t96)))) + (2.0 * (0.5 * t97))) - (k.c[16] * (2.0 * (0.5 * t98))))));
+                v_y1_11 := (0.5 * ((((k.c[53] * t96) - (k.c[55] * t95)) - (k.c[51] * t98)) + (k.c[50] * t97)));
                 v_y1_12 := thd[0];
                 v_y1_13 := 0.0;
                 v_y1_14 := 0.0;
                 v_y1_15 := delta_sign(thd[0]);
                 v_y1_16 := 0.0;
                 v_y1_17 := 0.0;
-                v_y2_1 := t101;
-                v_y2_2 := t101;
+                v_y2_1 := t105;
+                v_y2_2 := t105;
                 v_y2_3 := 0.0;
-                v_y2_4 := (k.c[47] * t4);
+                v_y2_4 := (k.c[48] * t4);
                 v_y2_5 := thdd[1];
                 v_y2_6 := thdd[1];
                 v_y2_7 := thdd[1];
-                v_y2_8 := ((thdd[1] * k.c[30]) - (t4 * k.c[48]));
-                v_y2_9 := (k.c[46] * ((((((((k.c[38] * (((k.c[0] * t4) - (t102 + t102)) - t102)) + (k.c[16] * t105)) - (k.c[0] * t106)) + (k.c[14] * t107)) - (thdd[1] * k.c[56])) - (thdd[1] * k.c[56])) + (2.0 * (0.5 * (t108 - t109)))) - (thdd[1] * k.c[57])));
-                v_y2_10 := (0.5 * (k.c[46] * (((((((((k.c[46] * t110) - (k.c[51] * t105)) + (k.c[50] * t106)) - (k.c[55] * t107)) + (thdd[1] * k.c[58])) + (k.c[14] * ((thdd[1] * k.c[55]) - (2.0 * (0.5 * t111))))) + (k.c[0] * (2.0 * (0.5 * t112)))) + (2.0 * (0.5 * t113))) - (k.c[16] * (2.0 * (0.5 * (k.c[46] * t105)))))));
-                v_y2_11 := (0.5 * ((((k.c[54] * ((thdd[1] * k.c[53]) - t111)) + (k.c[52] * t112)) + (k.c[50] * (k.c[46] * (t104 - t103)))) + (k.c[49] * t113)));
+                v_y2_8 := ((thdd[1] * k.c[31]) - (t4 * k.c[49]));
+                v_y2_9 := (k.c[47] * ((((((((k.c[39] * (((k.c[0] * t4) - (t106 + t106)) - t106)) + (k.c[16] * t109)) - (k.c[0] * t110)) + (k.c[14] * t111)) - (thdd[1] * k.c[57])) - (thdd[1] * k.c[57])) + (2.0 * (0.5 * (t112 - t113)))) - (thdd[1] * k.c[58])));
+                v_y2_10 := (0.5 * (k.c[47] * (((((((((k.c[47] * t114) - (k.c[52] * t109)) + (k.c[51] * t110)) - (k.c[56] * t111)) + (thdd[1] * k.c[59])) + (k.c[14] * ((thdd[1] * k.c[56]) - (2.0 * (0.5 * t115))))) + (k.c[0] * (2.0 * (0.5 * t116)))) + (2.0 * (0.5 * t117))) - (k.c[16] * (2.0 * (0.5 * (k.c[47] * t109)))))));
+                v_y2_11 := (0.5 * ((((k.c[55] * ((thdd[1] * k.c[54]) - t115)) + (k.c[53] * t116)) + (k.c[51] * (k.c[47] * (t108 - t107)))) + (k.c[50] * t117)));
                 v_y2_12 := 0.0;
                 v_y2_13 := thd[1];
                 v_y2_14 := 0.0;
                 v_y2_15 := 0.0;
                 v_y2_16 := delta_sign(thd[1]);
                 v_y2_17 := 0.0;
-                v_y3_1 := t120;
-                v_y3_2 := t120;
+                v_y3_1 := t124;
+                v_y3_2 := t124;
                 v_y3_3 := 0.0;
-                v_y3_4 := (k.c[47] * t1);
+                v_y3_4 := (k.c[48] * t1);
                 v_y3_5 := thdd[2];
                 v_y3_6 := thdd[2];
                 v_y3_7 := thdd[2];
-                v_y3_8 := ((thdd[2] * k.c[30]) - (t1 * k.c[48]));
-                v_y3_9 := (k.c[46] * (((((((k.c[38] * (t114 + ((k.c[0] * t1) + (t114 + t114)))) + (k.c[16] * t123)) - (k.c[0] * t124)) + (k.c[14] * t127)) - (thdd[2] * k.c[56])) + (2.0 * (0.5 * (t128 - t129)))) - (thdd[2] * k.c[57])));
-                v_y3_10 := (0.5 * (k.c[46] * ((((((((k.c[46] * t130) - (k.c[51] * t123)) + (k.c[50] * t124)) - (k.c[55] * t127)) - (k.c[14] * (2.0 * (0.5 * (k.c[46] * t127))))) + (k.c[0] * (2.0 * (0.5 * t131)))) + (2.0 * (0.5 * t132))) - (k.c[16] * (2.0 * (0.5 * (k.c[46] * t123)))))));
-                v_y3_11 := (0.5 * ((((k.c[54] * (k.c[46] * (t126 - t125))) + (k.c[52] * t131)) + (k.c[50] * (k.c[46] * (t122 - t121)))) + (k.c[49] * t132)));
+                v_y3_8 := ((thdd[2] * k.c[31]) - (t1 * k.c[49]));
+                v_y3_9 := (k.c[47] * (((((((k.c[39] * (t118 + ((k.c[0] * t1) + (t118 + t118)))) + (k.c[16] * t127)) - (k.c[0] * t128)) + (k.c[14] * t131)) - (thdd[2] * k.c[57])) + (2.0 * (0.5 * (t132 - t133)))) - (thdd[2] * k.c[58])));
+                v_y3_10 := (0.5 * (k.c[47] * ((((((((k.c[47] * t134) - (k.c[52] * t127)) + (k.c[51] * t128)) - (k.c[56] * t131)) - (k.c[14] * (2.0 * (0.5 * (k.c[47] * t131))))) + (k.c[0] * (2.0 * (0.5 * t135)))) + (2.0 * (0.5 * t136))) - (k.c[16] * (2.0 * (0.5 * (k.c[47] * t127)))))));
+                v_y3_11 := (0.5 * ((((k.c[55] * (k.c[47] * (t130 - t129))) + (k.c[53] * t135)) + (k.c[51] * (k.c[47] * (t126 - t125)))) + (k.c[50] * t136)));
                 v_y3_12 := 0.0;
                 v_y3_13 := 0.0;
                 v_y3_14 := thd[2];
@@ -2086,21 +2120,21 @@ ELSE
     t12 := (x[0] + (k.c[10] - (t11 * k.c[0])));
     t16 := (x[2] + (t10 * k.c[0]));
     v_f1 := ((((x[1] * x[1]) + (t12 * t12)) + (t16 * t16)) - k.c[24]);
-    IF NOT (ABS(v_f1) <= k.c[60]) THEN
+    IF NOT (ABS(v_f1) <= k.c[61]) THEN
         status := DELTA_EINCONSISTENT;
     ELSE
         t14 := (x[0] + (k.c[15] + (t2 * k.c[16])));
         t3 := (x[1] + (k.c[13] - (t2 * k.c[14])));
         t7 := (x[2] + (t1 * k.c[0]));
         v_f2 := ((((t14 * t14) + (t3 * t3)) + (t7 * t7)) - k.c[24]);
-        IF NOT (ABS(v_f2) <= k.c[60]) THEN
+        IF NOT (ABS(v_f2) <= k.c[61]) THEN
             status := DELTA_EINCONSISTENT;
         ELSE
             t13 := (x[0] + (k.c[15] + (t5 * k.c[16])));
             t8 := (x[1] + (k.c[12] + (t5 * k.c[14])));
             t6 := (x[2] + (t4 * k.c[0]));
             v_f3 := ((((t13 * t13) + (t8 * t8)) + (t6 * t6)) - k.c[24]);
-            IF NOT (ABS(v_f3) <= k.c[60]) THEN
+            IF NOT (ABS(v_f3) <= k.c[61]) THEN
                 status := DELTA_EINCONSISTENT;
             ELSE
                 t9 := ((t3 * t6) - (t7 * t8));
@@ -2108,7 +2142,7 @@ ELSE
                 t17 := ((t14 * t8) - (t3 * t13));
                 t18 := (((t12 * t9) + (x[1] * t15)) + (t16 * t17));
                 v_det_phi_x := t18;
-                IF NOT (ABS(v_det_phi_x) > k.c[61]) THEN
+                IF NOT (ABS(v_det_phi_x) > k.c[62]) THEN
                     status := DELTA_ESINGULAR;
                 ELSE
                     t0 := (xdd[0] * 2.0);
@@ -2119,7 +2153,7 @@ ELSE
                     t23 := (t15 * t20);
                     t24 := (xdd[2] * 2.0);
                     t25 := (t17 * t20);
-                    t26 := ((0.5 * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (k.c[38] * t25));
+                    t26 := ((0.5 * (((-(t0 * t21)) - (t22 * t23)) - (t24 * t25))) - (k.c[39] * t25));
                     t27 := (k.c[0] * t11);
                     t28 := (thd[2] * thd[2]);
                     t29 := (t4 * t28);
@@ -2144,99 +2178,99 @@ ELSE
                     t48 := ((k.c[0] * t10) - t21);
                     t49 := (xdd[2] + (k.c[0] * (t39 - (thd[0] * (thd[0] * t10)))));
                     t50 := (xdd[0] + (k.c[0] * (t45 + (thd[0] * (thd[0] * t11)))));
-                    t51 := (xdd[2] * k.c[49]);
+                    t51 := (xdd[2] * k.c[50]);
                     t52 := (t31 - t32);
-                    t53 := (t51 - (k.c[52] * t52));
+                    t53 := (t51 - (k.c[53] * t52));
                     t54 := (0.5 * t53);
                     t55 := (t29 - t33);
-                    t56 := (t51 - (k.c[52] * t55));
+                    t56 := (t51 - (k.c[53] * t55));
                     t57 := (0.5 * t56);
-                    t58 := (xdd[0] * k.c[46]);
-                    t59 := (t36 * k.c[51]);
+                    t58 := (xdd[0] * k.c[47]);
+                    t59 := (t36 * k.c[52]);
                     t60 := (t58 - t59);
-                    t61 := (t34 * k.c[51]);
+                    t61 := (t34 * k.c[52]);
                     t62 := (t58 - t61);
-                    t63 := (t51 - (k.c[52] * t40));
+                    t63 := (t51 - (k.c[53] * t40));
                     t64 := (0.5 * t63);
-                    t65 := (t36 * k.c[55]);
-                    t66 := (xdd[1] * k.c[49]);
+                    t65 := (t36 * k.c[56]);
+                    t66 := (xdd[1] * k.c[50]);
                     t67 := (t65 + t66);
-                    t68 := (xdd[1] * k.c[46]);
-                    t69 := (t34 * k.c[55]);
+                    t68 := (xdd[1] * k.c[47]);
+                    t69 := (t34 * k.c[56]);
                     t70 := (t68 - t69);
-                    t71 := (t46 * k.c[50]);
+                    t71 := (t46 * k.c[51]);
                     t72 := (xdd[2] + (k.c[0] * (t33 - (thd[2] * (thd[2] * t4)))));
-                    t73 := (k.c[46] * t25);
+                    t73 := (k.c[47] * t25);
                     t74 := (2.0 * (0.5 * t73));
                     t75 := (xdd[1] - (t34 * k.c[14]));
-                    t76 := (k.c[46] * t23);
+                    t76 := (k.c[47] * t23);
                     t77 := (2.0 * (0.5 * t76));
                     t78 := (xdd[0] - (k.c[16] * t34));
-                    t79 := (k.c[46] * t21);
+                    t79 := (k.c[47] * t21);
                     t80 := (2.0 * (0.5 * t79));
                     t81 := (xdd[2] + (k.c[0] * (t32 - (thd[1] * (thd[1] * t1)))));
                     t82 := (xdd[1] + (k.c[14] * t36));
                     t83 := (xdd[0] - (k.c[16] * t36));
-                    t84 := (k.c[46] * t42);
-                    t85 := (k.c[46] * t48);
-                    t86 := (xdd[0] * k.c[49]);
-                    t87 := (t86 + (k.c[52] * t46));
-                    t88 := (xdd[1] * k.c[49]);
-                    t89 := (t86 - (k.c[50] * t36));
-                    t90 := (t88 + (k.c[54] * t36));
-                    t91 := (t86 - (k.c[50] * t34));
-                    t92 := (t88 - (t34 * k.c[54]));
-                    t93 := (k.c[59] + (x[0] * k.c[16]));
+                    t84 := (k.c[47] * t42);
+                    t85 := (k.c[47] * t48);
+                    t86 := (xdd[0] * k.c[50]);
+                    t87 := (t86 + (k.c[53] * t46));
+                    t88 := (xdd[1] * k.c[50]);
+                    t89 := (t86 - (k.c[51] * t36));
+                    t90 := (t88 + (k.c[55] * t36));
+                    t91 := (t86 - (k.c[51] * t34));
+                    t92 := (t88 - (t34 * k.c[55]));
+                    t93 := (k.c[60] + (x[0] * k.c[16]));
                     t94 := (x[1] * k.c[14]);
                     t95 := (t19 * ((t1 * (t93 - t94)) - (k.c[0] * (x[2] * t2))));
                     t96 := (((x[1] * t13) - (t12 * t8)) * t95);
                     t97 := (((t16 * t8) - (x[1] * t6)) * t95);
                     t98 := (((t12 * t6) - (t16 * t13)) * t95);
-                    t99 := ((k.c[38] * t96) + (0.5 * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
+                    t99 := ((k.c[39] * t96) + (0.5 * (((t0 * t97) + (t22 * t98)) + (t24 * t96))));
                     t100 := (k.c[0] * t2);
                     t101 := (k.c[0] * t52);
                     t102 := (t100 + t96);
                     t103 := ((t1 * k.c[14]) + t98);
                     t104 := (t97 - (t1 * k.c[16]));
                     t105 := (k.c[0] * t55);
-                    t106 := (t71 + (xdd[0] * k.c[49]));
-                    t107 := (k.c[46] * t96);
+                    t106 := (t71 + (xdd[0] * k.c[50]));
+                    t107 := (k.c[47] * t96);
                     t108 := (2.0 * (0.5 * t107));
-                    t109 := (k.c[46] * t98);
+                    t109 := (k.c[47] * t98);
                     t110 := (2.0 * (0.5 * t109));
-                    t111 := (k.c[46] * t97);
+                    t111 := (k.c[47] * t97);
                     t112 := (2.0 * (0.5 * t111));
-                    t113 := (k.c[46] * t102);
-                    t114 := (k.c[46] * t103);
-                    t115 := (k.c[46] * t104);
+                    t113 := (k.c[47] * t102);
+                    t114 := (k.c[47] * t103);
+                    t115 := (k.c[47] * t104);
                     t116 := (t19 * ((t4 * (t94 + t93)) - (k.c[0] * (x[2] * t5))));
                     t117 := (((t12 * t3) - (x[1] * t14)) * t116);
                     t118 := (((x[1] * t7) - (t16 * t3)) * t116);
                     t119 := (((t16 * t14) - (t12 * t7)) * t116);
-                    t120 := ((k.c[38] * t117) + (0.5 * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
+                    t120 := ((k.c[39] * t117) + (0.5 * (((t0 * t118) + (t22 * t119)) + (t24 * t117))));
                     t121 := (k.c[0] * t5);
                     t122 := (t121 + t117);
                     t123 := (t119 - (t4 * k.c[14]));
                     t124 := (t118 - (t4 * k.c[16]));
-                    t125 := (k.c[46] * t122);
-                    t126 := (k.c[46] * t123);
-                    t127 := (k.c[46] * t124);
-                    t128 := (k.c[46] * t117);
+                    t125 := (k.c[47] * t122);
+                    t126 := (k.c[47] * t123);
+                    t127 := (k.c[47] * t124);
+                    t128 := (k.c[47] * t117);
                     t129 := (2.0 * (0.5 * t128));
-                    t130 := (k.c[46] * t119);
+                    t130 := (k.c[47] * t119);
                     t131 := (2.0 * (0.5 * t130));
-                    t132 := (k.c[46] * t118);
+                    t132 := (k.c[47] * t118);
                     t133 := (2.0 * (0.5 * t132));
                     v_y1_1 := t26;
                     v_y1_2 := t26;
                     v_y1_3 := 0.0;
-                    v_y1_4 := (k.c[47] * t11);
+                    v_y1_4 := (k.c[48] * t11);
                     v_y1_5 := thdd[0];
                     v_y1_6 := thdd[0];
                     v_y1_7 := thdd[0];
-                    v_y1_8 := ((thdd[0] * k.c[30]) - (t11 * k.c[48]));
-                    v_y1_9 := (k.c[46] * ((((((((k.c[38] * ((t27 - (t25 + t25)) - t25)) - ((k.c[0] * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * k.c[0]))) - (t50 * (t10 * k.c[0]))));
-                    v_y1_10 := (0.5 * (k.c[46] * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0 * (0.5 * t84)))) - (xdd[1] * t77)) + (t50 * (2.0 * (0.5 * t85))))));
+                    v_y1_8 := ((thdd[0] * k.c[31]) - (t11 * k.c[49]));
+                    v_y1_9 := (k.c[47] * ((((((((k.c[39] * ((t27 - (t25 + t25)) - t25)) - ((k.c[0] * (((t29 + t31) - t32) - t33)) * t25)) - ((t35 + t37) * t21)) + (t41 * t42)) + ((t43 - t44) * t23)) - (t47 * t48)) - (t49 * (t11 * k.c[0]))) - (t50 * (t10 * k.c[0]))));
+                    v_y1_10 := (0.5 * (k.c[47] * ((((((((((((((((-t54) - t57) * t25) + (((-t60) - t62) * t21)) + (t64 * t42)) + (((-t67) - t70) * t23)) + ((t58 + t71) * t48)) - (t72 * t74)) - (t75 * t77)) - (t78 * t80)) - (t81 * t74)) - (t82 * t77)) - (t83 * t80)) + (t49 * (2.0 * (0.5 * t84)))) - (xdd[1] * t77)) + (t50 * (2.0 * (0.5 * t85))))));
                     v_y1_11 := (0.5 * (((((((((t87 * t85) - (t88 * t76)) + (t63 * t84)) - (t89 * t79)) - (t90 * t76)) - (t53 * t73)) - (t91 * t79)) - (t92 * t76)) - (t56 * t73)));
                     v_y1_12 := thd[0];
                     v_y1_13 := 0.0;
@@ -2247,13 +2281,13 @@ ELSE
                     v_y2_1 := t99;
                     v_y2_2 := t99;
                     v_y2_3 := 0.0;
-                    v_y2_4 := (k.c[47] * t2);
+                    v_y2_4 := (k.c[48] * t2);
                     v_y2_5 := thdd[1];
                     v_y2_6 := thdd[1];
                     v_y2_7 := thdd[1];
-                    v_y2_8 := ((thdd[1] * k.c[30]) - (t2 * k.c[48]));
-                    v_y2_9 := (k.c[46] * ((t83 * (t1 * k.c[16])) + (((((((((k.c[38] * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * k.c[0]))) - (t82 * (t1 * k.c[14])))));
-                    v_y2_10 := (0.5 * (k.c[46] * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0 * (0.5 * t113)))) + (t82 * (2.0 * (0.5 * t114)))) + (t83 * (2.0 * (0.5 * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
+                    v_y2_8 := ((thdd[1] * k.c[31]) - (t2 * k.c[49]));
+                    v_y2_9 := (k.c[47] * ((t83 * (t1 * k.c[16])) + (((((((((k.c[39] * (t96 + (t100 + (t96 + t96)))) + (t101 * t102)) - (t43 * t103)) + (t37 * t104)) + ((t105 + t41) * t96)) + (t44 * t98)) + ((t35 - t47) * t97)) - (t81 * (t2 * k.c[0]))) - (t82 * (t1 * k.c[14])))));
+                    v_y2_10 := (0.5 * (k.c[47] * (((((((((((((((t54 * t102) + ((t68 + t65) * t103)) + (t60 * t104)) + ((t64 + t57) * t96)) + ((t66 - t69) * t98)) + ((t106 - t61) * t97)) + (t72 * t108)) + (t75 * t110)) + (t78 * t112)) + (t81 * (2.0 * (0.5 * t113)))) + (t82 * (2.0 * (0.5 * t114)))) + (t83 * (2.0 * (0.5 * t115)))) + (t49 * t108)) + (xdd[1] * t110)) + (t50 * t112))));
                     v_y2_11 := (0.5 * (((((((((t87 * t111) + (t88 * t109)) + (t63 * t107)) + (t89 * t115)) + (t90 * t114)) + (t53 * t113)) + (t91 * t111)) + (t92 * t109)) + (t56 * t107)));
                     v_y2_12 := 0.0;
                     v_y2_13 := thd[1];
@@ -2264,13 +2298,13 @@ ELSE
                     v_y3_1 := t120;
                     v_y3_2 := t120;
                     v_y3_3 := 0.0;
-                    v_y3_4 := (k.c[47] * t5);
+                    v_y3_4 := (k.c[48] * t5);
                     v_y3_5 := thdd[2];
                     v_y3_6 := thdd[2];
                     v_y3_7 := thdd[2];
-                    v_y3_8 := ((thdd[2] * k.c[30]) - (t5 * k.c[48]));
-                    v_y3_9 := (k.c[46] * ((t78 * (t4 * k.c[16])) + ((t75 * (t4 * k.c[14])) + ((((((((k.c[38] * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * k.c[0]))))));
-                    v_y3_10 := (0.5 * (k.c[46] * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0 * (0.5 * t125)))) + (t75 * (2.0 * (0.5 * t126)))) + (t78 * (2.0 * (0.5 * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
+                    v_y3_8 := ((thdd[2] * k.c[31]) - (t5 * k.c[49]));
+                    v_y3_9 := (k.c[47] * ((t78 * (t4 * k.c[16])) + ((t75 * (t4 * k.c[14])) + ((((((((k.c[39] * (t117 + (t121 + (t117 + t117)))) + (t105 * t122)) + (t44 * t123)) + (t35 * t124)) + ((t101 + t41) * t117)) - (t43 * t119)) + ((t37 - t47) * t118)) - (t72 * (t5 * k.c[0]))))));
+                    v_y3_10 := (0.5 * (k.c[47] * (((((((((((((((t57 * t122) + (t70 * t123)) + (t62 * t124)) + ((t64 + t54) * t117)) + (t67 * t119)) + ((t106 - t59) * t118)) + (t72 * (2.0 * (0.5 * t125)))) + (t75 * (2.0 * (0.5 * t126)))) + (t78 * (2.0 * (0.5 * t127)))) + (t81 * t129)) + (t82 * t131)) + (t83 * t133)) + (t49 * t129)) + (xdd[1] * t131)) + (t50 * t133))));
                     v_y3_11 := (0.5 * (((((((((t87 * t132) + (t88 * t130)) + (t63 * t128)) + (t89 * t132)) + (t90 * t130)) + (t53 * t128)) + (t91 * t127)) + (t92 * t126)) + (t56 * t125)));
                     v_y3_12 := 0.0;
                     v_y3_13 := 0.0;
@@ -2471,18 +2505,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(tau[0], 22.34518114900613, 5.1729540535800146E-11);
-        bad := bad + delta_selftest_far(tau[1], (-51.72954053580015), 5.1729540535800146E-11);
-        bad := bad + delta_selftest_far(tau[2], 8.79975611948813, 5.1729540535800146E-11);
-        bad := bad + delta_selftest_far(x_out[0], 0.08956569320726915, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], 0.22691890624497912, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.6193119623376115), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545645, 2.4992707128145763E-12);
-        bad := bad + delta_selftest_far(xd_out[1], (-2.4992707128145764), 2.4992707128145763E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323626), 2.4992707128145763E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498178), 5.914931824498178E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811139, 5.914931824498178E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213143, 5.914931824498178E-11);
+        bad := bad + delta_selftest_far(tau[0], 22.34518114900608, 5.172954053580008E-11);
+        bad := bad + delta_selftest_far(tau[1], (-51.72954053580008), 5.172954053580008E-11);
+        bad := bad + delta_selftest_far(tau[2], 8.799756119488105, 5.172954053580008E-11);
+        bad := bad + delta_selftest_far(x_out[0], 0.08956569320726904, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[1], 0.226918906244979, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6193119623376111), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.719117457054564, 2.4992707128145735E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-2.4992707128145737), 2.4992707128145735E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323613), 2.4992707128145735E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.149318244981714), 5.914931824498172E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811138935, 5.914931824498172E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213118, 5.914931824498172E-11);
     END_IF
     (* tau_joint_ext: a consistent state. *)
     th[0] := 0.2874712706705445;
@@ -2501,18 +2535,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(tau[0], 29.084362403347775, 3.120095036543356E-11);
-        bad := bad + delta_selftest_far(tau[1], 31.200950365433563, 3.120095036543356E-11);
-        bad := bad + delta_selftest_far(tau[2], 3.957457231267621, 3.120095036543356E-11);
+        bad := bad + delta_selftest_far(tau[0], 29.08436240334778, 3.1200950365433556E-11);
+        bad := bad + delta_selftest_far(tau[1], 31.200950365433556, 3.1200950365433556E-11);
+        bad := bad + delta_selftest_far(tau[2], 3.957457231267628, 3.1200950365433556E-11);
         bad := bad + delta_selftest_far(x_out[0], 0.23682929285588272, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], (-0.11988382146826305), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.9555684690700987), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338678), 2.8758338748279623E-12);
+        bad := bad + delta_selftest_far(x_out[1], (-0.11988382146826304), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.9555684690700986), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.1235384326338673), 2.8758338748279623E-12);
         bad := bad + delta_selftest_far(xd_out[1], 0.5384762635842977, 2.8758338748279623E-12);
         bad := bad + delta_selftest_far(xd_out[2], 2.875833874827962, 2.8758338748279623E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660643, 5.582426908141906E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], (-37.65225324495431), 5.582426908141906E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-55.82426908141906), 5.582426908141906E-11);
+        bad := bad + delta_selftest_far(xdd_out[0], 6.178341496660643, 5.5824269081419074E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-37.65225324495431), 5.5824269081419074E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-55.824269081419075), 5.5824269081419074E-11);
     END_IF
     (* tau_cartesian: a consistent state. *)
     x[0] := (-0.0624603815571039);
@@ -2606,18 +2640,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(thdd[0], 15.440984055502618, 4.553406311422429E-11);
-        bad := bad + delta_selftest_far(thdd[1], 32.67585279342095, 4.553406311422429E-11);
-        bad := bad + delta_selftest_far(thdd[2], 45.53406311422429, 4.553406311422429E-11);
+        bad := bad + delta_selftest_far(thdd[0], 15.440984055502627, 4.553406311422428E-11);
+        bad := bad + delta_selftest_far(thdd[1], 32.67585279342094, 4.553406311422428E-11);
+        bad := bad + delta_selftest_far(thdd[2], 45.53406311422428, 4.553406311422428E-11);
         bad := bad + delta_selftest_far(x_out[0], (-0.18205654938123872), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], (-0.14768747095917778), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.664457691400681), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485051), 2.7709255200334134E-12);
-        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092944, 2.7709255200334134E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-2.7709255200334133), 2.7709255200334134E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], (-15.716311659755299), 3.5105104172720016E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], 35.10510417272002, 3.5105104172720016E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-22.277875827781664), 3.5105104172720016E-11);
+        bad := bad + delta_selftest_far(x_out[1], (-0.14768747095917784), 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.6644576914006811), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485053), 2.770925520033413E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.184873117709294, 2.770925520033413E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.770925520033413), 2.770925520033413E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-15.716311659755293), 3.510510417272001E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 35.10510417272001, 3.510510417272001E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-22.277875827781656), 3.510510417272001E-11);
     END_IF
     (* forward_joint_ext: a consistent state. *)
     th[0] := (-0.2321713899297204);
@@ -2636,18 +2670,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(thdd[0], (-142.12955578822724), 1.4212955578822724E-10);
-        bad := bad + delta_selftest_far(thdd[1], 28.993434018370287, 1.4212955578822724E-10);
-        bad := bad + delta_selftest_far(thdd[2], (-94.35862168164189), 1.4212955578822724E-10);
+        bad := bad + delta_selftest_far(thdd[0], (-142.1295557882272), 1.4212955578822722E-10);
+        bad := bad + delta_selftest_far(thdd[1], 28.993434018370362, 1.4212955578822722E-10);
+        bad := bad + delta_selftest_far(thdd[2], (-94.35862168164189), 1.4212955578822722E-10);
         bad := bad + delta_selftest_far(x_out[0], (-0.06866619566467669), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], 0.0016279311448252046, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.5988457341255894), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942447), 2.87633269761438E-12);
-        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401908), 2.87633269761438E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-2.87633269761438), 2.87633269761438E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], 24.693319649769737, 4.22510900588365E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], (-42.2510900588365), 4.22510900588365E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-32.68922440629389), 4.22510900588365E-11);
+        bad := bad + delta_selftest_far(x_out[1], 0.0016279311448252041, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5988457341255893), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942442), 2.8763326976143797E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401908), 2.8763326976143797E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.8763326976143797), 2.8763326976143797E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 24.693319649769716, 4.2251090058836496E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-42.251090058836496), 4.2251090058836496E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-32.689224406293896), 4.2251090058836496E-11);
     END_IF
     (* mass_joint: a consistent state. *)
     th[0] := 0.5382911458148445;
@@ -2657,15 +2691,15 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(mass[0], 0.431575565661613, 1.0E-12);
-        bad := bad + delta_selftest_far(mass[1], (-0.1739676886159027), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[2], (-0.08271470798734451), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[3], (-0.1739676886159027), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[4], 0.4912689115021093, 1.0E-12);
-        bad := bad + delta_selftest_far(mass[5], (-0.16742804380190532), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[6], (-0.08271470798734451), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[7], (-0.16742804380190532), 1.0E-12);
-        bad := bad + delta_selftest_far(mass[8], 0.4288754530482542, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[0], 0.4315755656616125, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[1], (-0.1739676886159026), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[2], (-0.08271470798734429), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[3], (-0.1739676886159026), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[4], 0.4912689115021092, 1.0E-12);
+        bad := bad + delta_selftest_far(mass[5], (-0.1674280438019053), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[6], (-0.08271470798734429), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[7], (-0.1674280438019053), 1.0E-12);
+        bad := bad + delta_selftest_far(mass[8], 0.428875453048254, 1.0E-12);
     END_IF
     (* energy_joint: a consistent state. *)
     th[0] := (-0.2884396096580696);
@@ -2678,8 +2712,8 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(energy[0], 1.6229874299616889, 5.910880981068815E-12);
-        bad := bad + delta_selftest_far(energy[1], (-5.910880981068815), 5.910880981068815E-12);
+        bad := bad + delta_selftest_far(energy[0], 1.62298742996169, 5.910880981068818E-12);
+        bad := bad + delta_selftest_far(energy[1], (-5.910880981068819), 5.910880981068818E-12);
     END_IF
     (* regressor_joint: a consistent state. *)
     th[0] := 0.9367568550366657;
@@ -2695,34 +2729,34 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(Y[0], 11.421005256294569, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[1], 11.421005256294569, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[0], 11.421005256294565, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[1], 11.421005256294565, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[2], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[3], (-5.811482717485478), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[4], 53.87576773948086, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[5], 53.87576773948086, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[6], 53.87576773948086, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[7], 5.3969738193074415, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[8], (-2.764312584446695), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[9], 38.708547253800376, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[10], 38.70854725380036, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[8], (-2.7643125844466985), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[9], 38.708547253800354, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[10], 38.70854725380035, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[11], 6.303542179073163, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[12], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[13], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[14], 1.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[15], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[16], 0.0, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[17], (-3.428585067476235), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[18], (-3.428585067476235), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.4285850674762357), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.4285850674762357), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[19], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[20], (-9.23301686851603), 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[21], 12.845650581723135, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[22], 12.845650581723135, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[23], 12.845650581723135, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[24], (-1.6559617126386952), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[25], (-19.64246947189053), 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[26], 11.170900043100579, 5.3875767739480854E-11);
-        bad := bad + delta_selftest_far(Y[27], 11.170900043100577, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[25], (-19.642469471890525), 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[26], 11.170900043100568, 5.3875767739480854E-11);
+        bad := bad + delta_selftest_far(Y[27], 11.17090004310057, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[28], 0.0, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[29], 5.415788977759571, 5.3875767739480854E-11);
         bad := bad + delta_selftest_far(Y[30], 0.0, 5.3875767739480854E-11);
@@ -2920,18 +2954,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(tau[0], 48.52398046071054, 1.0295709587358775E-10);
-        bad := bad + delta_selftest_far(tau[1], (-102.95709587358776), 1.0295709587358775E-10);
-        bad := bad + delta_selftest_far(tau[2], 18.721642848533087, 1.0295709587358775E-10);
+        bad := bad + delta_selftest_far(tau[0], 48.523980460710554, 1.0295709587358777E-10);
+        bad := bad + delta_selftest_far(tau[1], (-102.95709587358778), 1.0295709587358777E-10);
+        bad := bad + delta_selftest_far(tau[2], 18.721642848533094, 1.0295709587358777E-10);
         bad := bad + delta_selftest_far(x_out[0], 0.08530066019739913, 1.0E-12);
         bad := bad + delta_selftest_far(x_out[1], 0.21611324404283716, 1.0E-12);
         bad := bad + delta_selftest_far(x_out[2], (-0.571143254155797), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545634, 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xd_out[0], 0.7191174570545636, 2.499270712814576E-12);
         bad := bad + delta_selftest_far(xd_out[1], (-2.499270712814576), 2.499270712814576E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-1.4347323829323617), 2.499270712814576E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498175), 5.914931824498174E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811138985, 5.914931824498174E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], 25.580246026213135, 5.914931824498174E-11);
+        bad := bad + delta_selftest_far(xd_out[2], (-1.434732382932362), 2.499270712814576E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-59.14931824498177), 5.914931824498177E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 53.580910811139006, 5.914931824498177E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], 25.58024602621314, 5.914931824498177E-11);
     END_IF
     (* tau_joint_ext: a consistent state. *)
     th[0] := 0.3017067315380616;
@@ -3055,18 +3089,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(thdd[0], (-3.2085153571082112), 4.071066308346267E-11);
-        bad := bad + delta_selftest_far(thdd[1], 40.71066308346267, 4.071066308346267E-11);
-        bad := bad + delta_selftest_far(thdd[2], (-0.8015021546599885), 4.071066308346267E-11);
+        bad := bad + delta_selftest_far(thdd[0], (-3.2085153571082303), 4.071066308346268E-11);
+        bad := bad + delta_selftest_far(thdd[1], 40.710663083462684, 4.071066308346268E-11);
+        bad := bad + delta_selftest_far(thdd[2], (-0.8015021546600124), 4.071066308346268E-11);
         bad := bad + delta_selftest_far(x_out[0], (-0.17338718988689372), 1.0E-12);
         bad := bad + delta_selftest_far(x_out[1], (-0.140654734246836), 1.0E-12);
         bad := bad + delta_selftest_far(x_out[2], (-0.6127776487361838), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-2.476007386485054), 2.770925520033414E-12);
-        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092935, 2.770925520033414E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-2.770925520033414), 2.770925520033414E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], (-12.472326627718074), 2.8921193260313528E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], 28.92119326031353, 2.8921193260313528E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-15.715902401023326), 2.8921193260313528E-11);
+        bad := bad + delta_selftest_far(xd_out[0], (-2.4760073864850534), 2.7709255200334146E-12);
+        bad := bad + delta_selftest_far(xd_out[1], 2.1848731177092935, 2.7709255200334146E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.7709255200334146), 2.7709255200334146E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], (-12.47232662771807), 2.892119326031354E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], 28.92119326031354, 2.892119326031354E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-15.71590240102334), 2.892119326031354E-11);
     END_IF
     (* forward_joint_ext: a consistent state. *)
     th[0] := (-0.17844145527330935);
@@ -3085,18 +3119,18 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(thdd[0], (-90.72165068731313), 9.072165068731313E-11);
-        bad := bad + delta_selftest_far(thdd[1], (-8.964512766426974), 9.072165068731313E-11);
-        bad := bad + delta_selftest_far(thdd[2], (-57.84444508352717), 9.072165068731313E-11);
+        bad := bad + delta_selftest_far(thdd[0], (-90.72165068731307), 9.072165068731308E-11);
+        bad := bad + delta_selftest_far(thdd[1], (-8.964512766427031), 9.072165068731308E-11);
+        bad := bad + delta_selftest_far(thdd[2], (-57.84444508352715), 9.072165068731308E-11);
         bad := bad + delta_selftest_far(x_out[0], (-0.06539637682350186), 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[1], 0.0015504106141194353, 1.0E-12);
-        bad := bad + delta_selftest_far(x_out[2], (-0.5522688436935987), 1.0E-12);
-        bad := bad + delta_selftest_far(xd_out[0], (-0.992330122294242), 2.876332697614379E-12);
-        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401915), 2.876332697614379E-12);
-        bad := bad + delta_selftest_far(xd_out[2], (-2.876332697614379), 2.876332697614379E-12);
-        bad := bad + delta_selftest_far(xdd_out[0], 9.342353619324488, 3.975549544938714E-11);
-        bad := bad + delta_selftest_far(xdd_out[1], (-27.395309755671242), 3.975549544938714E-11);
-        bad := bad + delta_selftest_far(xdd_out[2], (-39.75549544938714), 3.975549544938714E-11);
+        bad := bad + delta_selftest_far(x_out[1], 0.0015504106141194358, 1.0E-12);
+        bad := bad + delta_selftest_far(x_out[2], (-0.5522688436935989), 1.0E-12);
+        bad := bad + delta_selftest_far(xd_out[0], (-0.9923301222942434), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xd_out[1], (-0.6901044460401915), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xd_out[2], (-2.87633269761438), 2.87633269761438E-12);
+        bad := bad + delta_selftest_far(xdd_out[0], 9.342353619324488, 3.9755495449387146E-11);
+        bad := bad + delta_selftest_far(xdd_out[1], (-27.395309755671242), 3.9755495449387146E-11);
+        bad := bad + delta_selftest_far(xdd_out[2], (-39.75549544938715), 3.9755495449387146E-11);
     END_IF
     (* mass_joint: a consistent state. *)
     th[0] := 0.5678419269040589;
@@ -3127,7 +3161,7 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(energy[0], 4.053066588221428, 9.570936465084097E-12);
+        bad := bad + delta_selftest_far(energy[0], 4.0530665882214265, 9.570936465084097E-12);
         bad := bad + delta_selftest_far(energy[1], (-9.570936465084097), 9.570936465084097E-12);
     END_IF
     (* regressor_joint: a consistent state. *)
@@ -3144,51 +3178,51 @@ ELSE
     IF status <> DELTA_OK THEN
         bad := bad + 1;
     ELSE
-        bad := bad + delta_selftest_far(Y[0], 10.126598711361027, 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[1], 10.126598711361027, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[0], 10.12659871136101, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[1], 10.12659871136101, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[2], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[3], (-5.3041930266331825), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[4], 68.63821825214012, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[5], 68.63821825214012, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[6], 68.63821825214012, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[7], 6.131152400892117, 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[8], (-4.296710419674511), 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[9], 40.37583594356338, 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[10], 40.37583594356338, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[8], (-4.296710419674521), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[9], 40.37583594356331, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[10], 40.375835943563324, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[11], 7.005494799373908, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[12], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[13], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[14], 1.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[15], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[16], 0.0, 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[17], (-3.1480226786156997), 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[18], (-3.1480226786156997), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[17], (-3.148022678615694), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[18], (-3.148022678615694), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[19], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[20], (-9.163380508341064), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[21], 16.494994761996015, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[22], 16.494994761996015, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[23], 16.494994761996015, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[24], (-1.2087279783492222), 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[25], (-21.464128007878124), 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[26], 13.906062112122175, 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[27], 13.906062112122173, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[25], (-21.464128007878116), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[26], 13.906062112122184, 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[27], 13.906062112122187, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[28], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[29], 5.910518442145484, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[30], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[31], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[32], 1.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[33], 0.0, 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[34], (-11.164862536962984), 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[35], (-11.164862536962984), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[34], (-11.164862536962973), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[35], (-11.164862536962973), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[36], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[37], (-7.106542021768382), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[38], (-10.66871343660704), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[39], (-10.66871343660704), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[40], (-10.66871343660704), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[41], (-3.6495275606730244), 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[42], (-10.333314449115772), 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[43], (-30.872999067280944), 6.863821825214012E-11);
-        bad := bad + delta_selftest_far(Y[44], (-30.872999067280944), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[42], (-10.33331444911576), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[43], (-30.8729990672809), 6.863821825214012E-11);
+        bad := bad + delta_selftest_far(Y[44], (-30.872999067280904), 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[45], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[46], 0.0, 6.863821825214012E-11);
         bad := bad + delta_selftest_far(Y[47], 9.113631300706958, 6.863821825214012E-11);

@@ -31,20 +31,38 @@
 //! ```
 //!
 //! and `|d_1|^2 = l2^2` is the quadratic `G mu^2 + 2 (q . n) mu + |q|^2 -
-//! l2^2 = 0`, with the discriminant `Delta = (q . n)^2 - G (|q|^2 - l2^2)`
-//! (negative: the rods cannot meet). The lower branch is
+//! l2^2 = 0`, with the discriminant `Delta = (q . n)^2 - G (|q|^2 - l2^2)
+//! = G l2^2 - |q x n|^2` (Lagrange's identity; negative: the rods cannot
+//! meet). The lower branch is
 //!
 //! ```text
 //! d_1 = q - nu n,   nu = (q . n + sgn(n_z) sqrt(Delta)) / G
 //! ```
 //!
+//! The discriminant is computed scaled, with `p = 2 n_z q` (the numerators
+//! of `q`):
+//!
+//! ```text
+//! E = 4 n_z^2 Delta = n_z^2 (4 G l2^2 - |p|^2) - (p_x n_y - p_y n_x)^2
+//! ```
+//!
+//! It has the sign of `Delta` and no division, so it is tested before
+//! anything divides by `n_z` or `G`. Where the elbows are nearly collinear,
+//! `G n_z^2` is tiny while the pose is far out of reach, and a float build
+//! testing it first would call the pose singular; and the difference of
+//! squares above has no cancellation of the large terms `(q . n)^2` and `G
+//! |q|^2` that the quotients make there. `sgn(n_z) sqrt(Delta) = sqrt(E) /
+//! (2 n_z)`. Where `n_z = 0` exactly (the elbows' plane vertical, which
+//! needs an arm folded past the motor axis), `E = -(p_x n_y - p_y n_x)^2`:
+//! the pose is refused as unreachable, or as singular where that vanishes
+//! too.
+//!
 //! The rods are the rows of `Phi_x` (`d_2 = d_1 - a`, `d_3 = d_1 - b`), and
 //! its determinant is `d_1 . n = q . n - nu G = -sgn(n_z) sqrt(Delta)`, with
-//! the reciprocal `-sgn(n_z) sqrt(Delta) / Delta`. So the reciprocals of `n_z`
-//! and `G` run beside the dot products, the one of `Delta` beside the square
-//! root, and the determinant takes no cofactor expansion after the square
-//! root: this is the longest dependency chain of every joint-space entry
-//! point. The cofactors are those of rods that share `d_1`: `d_3 x d_1 = d_1
+//! the reciprocal `-2 n_z sqrt(E) / E`. So the reciprocals of `n_z` and `G`
+//! run beside the dot products, the one of `E` beside the square root, and
+//! the determinant takes no cofactor expansion after the square root: this
+//! is the longest dependency chain of every joint-space entry point. The cofactors are those of rods that share `d_1`: `d_3 x d_1 = d_1
 //! x b`, `d_1 x d_2 = a x d_1`, and `d_2 x d_3 = n - d_1 x b - a x d_1`. `n_z` is bounded away from zero wherever the elbows' horizontal
 //! radii `r + l1 cos th_i` are positive (it is `sqrt(3) / 2` times the sum of
 //! their pairwise products); where it vanishes, the two solutions are level
@@ -157,12 +175,13 @@ pub struct ForwardSolution<'c> {
     /// plane is vertical (`n_z = 0`, the two solutions level, so that no
     /// branch is the lower one).
     pub denominator: Expr<'c>,
-    /// The discriminant `Delta` (negative: the rods cannot meet).
+    /// The scaled discriminant `E = 4 n_z^2 Delta`, with the sign of `Delta`
+    /// (negative: the rods cannot meet) and no division.
     pub disc: Expr<'c>,
     /// `det [d_1; d_2; d_3]`, the determinant of `Phi_x`,
     /// `-sgn(n_z) sqrt(Delta)`.
     pub det: Expr<'c>,
-    /// Minus its reciprocal, `sgn(n_z) sqrt(Delta) / Delta`.
+    /// Minus its reciprocal, `2 n_z sqrt(E) / E`.
     pub minus_inv_det: Expr<'c>,
     /// The cofactors of `Phi_x`, `C[r] = d_(r+1) x d_(r+2)` (indices cyclic):
     /// `d_3 x d_1 = d_1 x b` and `d_1 x d_2 = a x d_1`, and with those
@@ -177,16 +196,21 @@ pub fn forward<'c>(sym: &Symbols<'c>) -> ForwardSolution<'c> {
     let n = a.cross(b);
     let gram = n.norm2();
     let (aa, bb) = (a.norm2(), b.norm2());
-    let half_inv_nz = 0.5 / n.z;
-    let (qx, qy) = ((aa * b.y - bb * a.y) * half_inv_nz, (bb * a.x - aa * b.x) * half_inv_nz);
-    let qn = qx * n.x + qy * n.y;
+    // p = 2 n_z q, and the scaled discriminant E from it: no division.
+    let (px, py) = (aa * b.y - bb * a.y, bb * a.x - aa * b.x);
     let l2 = sym.p("l2");
-    let disc = qn * qn - gram * (qx * qx + qy * qy - l2 * l2);
+    let nz2 = n.z * n.z;
+    let p_cross_n = px * n.y - py * n.x;
+    let disc = nz2 * (gram * (4.0 * (l2 * l2)) - (px * px + py * py)) - p_cross_n * p_cross_n;
+    let half_inv_nz = 0.5 / n.z;
+    let (qx, qy) = (px * half_inv_nz, py * half_inv_nz);
+    let qn = qx * n.x + qy * n.y;
     // Written as products with reciprocals, not as quotients, so that each
     // division depends only on a value that is ready before the square
     // root; and with the signs where they are free (in subtractions).
-    let minus_det = n.z.sign() * disc.sqrt();
-    let minus_inv_det = minus_det * (1.0 / disc);
+    let root = disc.sqrt();
+    let minus_det = root * half_inv_nz;
+    let minus_inv_det = root * (1.0 / disc) * (n.z + n.z);
     let nu = (qn + minus_det) * (1.0 / gram);
     let d1 = Vec3::new(qx - n.x * nu, qy - n.y * nu, -(n.z * nu));
     // The differences from d_1 cancel its squares: each cofactor of the two
@@ -197,7 +221,7 @@ pub fn forward<'c>(sym: &Symbols<'c>) -> ForwardSolution<'c> {
     ForwardSolution {
         x: j[0] + d1,
         d: [d1, d1 - a, d1 - b],
-        denominator: gram * (n.z * n.z),
+        denominator: gram * nz2,
         disc,
         det: -minus_det,
         minus_inv_det,

@@ -184,9 +184,11 @@ fn joint_and_cartesian_forms_hold_their_counts() {
     // limits are today's counts (all within the targets), so that a change
     // that loses ground fails. The Cartesian torque path has no
     // trigonometric call, and the joint form three reciprocals, all in its
-    // forward kinematics (of n_z, of |n|^2, and of the discriminant, which
-    // gives 1 / det Phi_x). With the joint friction's FRICTION_OPS included.
-    let limits = [(Model::Simplified, 252, 243), (Model::Full, 300, 291), (Model::PaperForm, 673, 655)]
+    // forward kinematics (of n_z, of |n|^2, and of the scaled discriminant,
+    // which gives 1 / det Phi_x). With the joint friction's FRICTION_OPS
+    // included. The joint limits include the five operations of the
+    // division-free discriminant, which the float build's statuses need.
+    let limits = [(Model::Simplified, 257, 243), (Model::Full, 305, 291), (Model::PaperForm, 678, 655)]
         .map(|(m, j, c)| (m, j + FRICTION_OPS, c + FRICTION_OPS));
     for (model, joint, cartesian) in limits {
         let o = pipeline::optimized(model, &Options::default()).unwrap();

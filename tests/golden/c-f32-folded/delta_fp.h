@@ -61,8 +61,8 @@ int delta_fp_tau_mixed_ext(const delta_fp_coeffs *k,
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
  * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
- * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
- * DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_fp_tau_joint(const delta_fp_coeffs *k,
                        const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                        delta_real tau[3], delta_cartesian_state *cart);
@@ -76,8 +76,8 @@ int delta_fp_tau_joint(const delta_fp_coeffs *k,
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
  * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
- * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
- * DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_fp_tau_joint_ext(const delta_fp_coeffs *k,
                            const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                            const delta_real h_ext[3],
@@ -118,8 +118,8 @@ int delta_fp_tau_cartesian_ext(const delta_fp_coeffs *k,
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
  * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
- * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
- * DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_fp_forward_joint(const delta_fp_coeffs *k,
                            const delta_real th[3], const delta_real thd[3], const delta_real tau[3],
                            delta_real thdd[3], delta_cartesian_state *cart);
@@ -133,8 +133,8 @@ int delta_fp_forward_joint(const delta_fp_coeffs *k,
  * cart: NULL, or a delta_cartesian_state that receives the platform position,
  * velocity and acceleration (on DELTA_OK only).
  * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
- * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
- * DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
                                const delta_real th[3], const delta_real thd[3], const delta_real tau[3],
                                const delta_real h_ext[3],
@@ -145,8 +145,8 @@ int delta_fp_forward_joint_ext(const delta_fp_coeffs *k,
  * mass[9]: joint-space mass matrix, row-major (kg m^2), written on DELTA_OK
  * only.
  * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
- * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
- * DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_fp_mass_joint(const delta_fp_coeffs *k,
                         const delta_real th[3],
                         delta_real mass[9]);
@@ -156,8 +156,8 @@ int delta_fp_mass_joint(const delta_fp_coeffs *k,
  * energy[2]: kinetic and potential energy [T, V] (J), written on DELTA_OK
  * only.
  * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
- * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
- * DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_fp_energy_joint(const delta_fp_coeffs *k,
                           const delta_real th[3], const delta_real thd[3],
                           delta_real energy[2]);
@@ -171,8 +171,8 @@ int delta_fp_energy_joint(const delta_fp_coeffs *k,
  * Y[51]: regressor, row-major 3 x 17, in the standard parameters' column
  * order, written on DELTA_OK only.
  * Returns DELTA_OK, DELTA_EINVAL for an input that is NaN, infinite or beyond
- * DELTA_INPUT_BOUND, DELTA_ESINGULAR for a singular configuration,
- * DELTA_EUNREACHABLE for a pose outside the workspace. */
+ * DELTA_INPUT_BOUND, DELTA_EUNREACHABLE for a pose outside the workspace,
+ * DELTA_ESINGULAR for a singular configuration. */
 int delta_fp_regressor_joint(const delta_fp_coeffs *k,
                              const delta_real th[3], const delta_real thd[3], const delta_real thdd[3],
                              delta_real Y[51]);

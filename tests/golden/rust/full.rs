@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 47 +, 24 -, 98 *, 1 /, 0 neg, 3 sin, 3 cos, 3 other (179 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-// Prepared once per robot: 118 operations.
+// Prepared once per robot: 119 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -17,12 +17,12 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 47 +, 24 -, 98 *, 1 /, 0 neg, 3 sin, 3 cos, 3 other (179 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-/// Prepared once per robot: 118 operations.
+/// Prepared once per robot: 119 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct Full<T> {
     params: Params,
-    k: [T; 60],
+    k: [T; 61],
     tol: [T; 6],
 }
 #[allow(dead_code)]
@@ -37,16 +37,16 @@ impl<T: Real> Full<T> {
             tol: [
                 consistency_tol::<T>() * k[24],
                 singular_tol::<T>() * k[25],
-                singular_tol::<T>() * k[28],
-                -(singular_tol::<T>() * k[34]),
-                singular_tol::<T>() * k[35],
+                singular_tol::<T>() * k[29],
+                -(singular_tol::<T>() * k[35]),
                 singular_tol::<T>() * k[36],
+                singular_tol::<T>() * k[37],
             ],
             k,
         })
     }
     /// The coefficients, each distinct one once.
-    fn prepare(p: &Params) -> [T; 60] {
+    fn prepare(p: &Params) -> [T; 61] {
         let p_i1 = T::from_f64(p.i1);
         let p_i2 = T::from_f64(p.i2);
         let p_i3 = T::from_f64(p.i3);
@@ -125,6 +125,7 @@ impl<T: Real> Full<T> {
             p19,
             p13,
             p12 * T::from_f64(1.5),
+            p18 * T::from_f64(4.0),
             p20 * p20 * p20 * p20 * p20 * p20 * p20 * p20,
             -p_l1,
             p21,
@@ -398,112 +399,116 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t13 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t10 * t13 + t4 * t14;
+        let t13 = t12 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
         let t17 = t9 - t7;
-        let t21 = t14 * t11 - t17 * t13;
-        let t25 = t15 * t15 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t16 = T::from_f64(0.5) / t12;
-        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
-        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
-        let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t22 = t16 * (t17 * t19 - t11 * t18);
-        let t23 = t15 * t20 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t18 = t15 * t11 - t17 * t14;
+        let t19 = t16 * t16 + t18 * t18 + t13;
+        let t20 = t17 * t17 + t10 * t10 + t15 * t15;
+        let t21 = t11 * t11 + t4 * t4 + t14 * t14;
+        let t22 = t4 * t20 + t10 * t21;
+        let t23 = t17 * t21 - t11 * t20;
+        let t24 = -t22;
+        let t25 = t18 * t24 - t16 * t23;
+        let t26 = t13 * (t19 * k[28] - (t22 * t22 + t23 * t23)) - t25 * t25;
         let out_fk_disc = t26;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t13 * t19;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = T::from_f64(0.5) / t12;
+        let t27 = t26.sqrt();
+        let t32 = t29 * t27;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = t27 * (T::from_f64(1.0) / t26);
-        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t30 = t15 * t29;
-        let t31 = t22 - t21 * t29;
-        let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t33 = t20 - t30;
-        let t34 = t17 * t31 - t10 * t33;
-        let t35 = t12 - t32 - t34;
-        let t36 = t12 * t29;
-        let t37 = t11 * t36 + t13 * t33;
-        let t38 = t14 * t33 + t17 * t36;
-        let t39 = t21 + t37 - t38;
-        let t40 = t0 * t33 - t1 * t36;
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t43 = s.thd[0] * t42;
-        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
-            - T::from_f64(0.5) * (t33 - t17);
-        let t45 = t36 + t14;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t41;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t33 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t31);
-        let t50 = t36 + t13;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t41;
-        let t53 = s.thd[2] * t52;
-        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = t60
+        let t28 = t27 * (T::from_f64(1.0) / t26) * (t12 + t12);
+        let t30 = t24 * t29;
+        let t31 = t23 * t29;
+        let t33 = (t16 * t30 + t18 * t31 + t32) * (T::from_f64(1.0) / t19);
+        let t34 = t16 * t33;
+        let t35 = t31 - t18 * t33;
+        let t36 = t4 * (t34 - t30) - t11 * t35;
+        let t37 = t30 - t34;
+        let t38 = t17 * t35 - t10 * t37;
+        let t39 = t12 - t36 - t38;
+        let t40 = t12 * t33;
+        let t41 = t11 * t40 + t14 * t37;
+        let t42 = t15 * t37 + t17 * t40;
+        let t43 = t18 + t41 - t42;
+        let t44 = t0 * t37 - t1 * t40;
+        let t45 = k[0] * t28;
+        let t46 = t44 * t45;
+        let t47 = s.thd[0] * t46;
+        let t48 = T::from_f64(0.8660254037844386) * (t35 - t10)
+            - T::from_f64(0.5) * (t37 - t17);
+        let t49 = t40 + t15;
+        let t50 = t5 * t48 - t6 * t49;
+        let t51 = t50 * t45;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t37 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t35);
+        let t54 = t40 + t14;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t45;
+        let t57 = s.thd[2] * t56;
+        let t58 = t43 * t47 - t41 * t52 + t42 * t57;
+        let t59 = t14 * t35 - t4 * t40;
+        let t60 = t10 * t40 + t15 * t35;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t39 * t47 + t36 * t52 + t38 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
-                        + s.thd[0] * (k[0] + t1 * t33 + t0 * t36)) + s.thdd[0] * t40);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t58;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t1 * t63 + t0 * t62)
+                        + s.thd[0] * (k[0] + t1 * t37 + t0 * t40)) + s.thdd[0] * t44);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t62;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t6 * t63 + t5 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t6 * t48 + t5 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
-        let t66 = t28 * (t35 * t61 + t32 * t64 + t34 * t65);
-        let t67 = k[7] * t66 - k[8];
-        let t68 = t28 * (t57 * t61 + t55 * t64 - t56 * t65);
-        let t69 = s.thd[0] * s.thd[0];
-        let t70 = s.thdd[1] * t5;
-        let t71 = s.thd[2] * s.thd[2];
-        let t72 = s.thdd[2] * t2 + t3 * t71;
-        let t73 = s.thd[1] * s.thd[1];
-        let t74 = t6 * t73;
-        let t75 = k[7] * (s.thdd[0] * t0 + t1 * t69)
-            + (k[17] * t68 - (t70 + t72 + t74) * k[18]);
-        let t76 = t28 * (t39 * t61 - t37 * t64 + t38 * t65);
-        let t77 = k[17] * t76 - (t72 - t70 - t74) * k[19];
-        let t78 = k[20]
+                    * (T::from_f64(2.0) * (t3 * t63 - t2 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t3 * t53 + t2 * t54)) + s.thdd[2] * t55);
+        let t70 = t28 * (t39 * t65 + t36 * t68 + t38 * t69);
+        let t71 = k[7] * t70 - k[8];
+        let t72 = t28 * (t61 * t65 + t59 * t68 - t60 * t69);
+        let t73 = s.thd[0] * s.thd[0];
+        let t74 = s.thdd[1] * t5;
+        let t75 = s.thd[2] * s.thd[2];
+        let t76 = s.thdd[2] * t2 + t3 * t75;
+        let t77 = s.thd[1] * s.thd[1];
+        let t78 = t6 * t77;
+        let t79 = k[7] * (s.thdd[0] * t0 + t1 * t73)
+            + (k[17] * t72 - (t74 + t76 + t78) * k[18]);
+        let t80 = t28 * (t43 * t65 - t41 * t68 + t42 * t69);
+        let t81 = k[17] * t80 - (t76 - t74 - t78) * k[19];
+        let t82 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t71) - t5 * t73)
-                    - t0 * t69) + k[17] * t66;
-        let t79 = k[21] * t68;
-        let out_tau1 = t1 * t67 + (s.thdd[0] * k[9] + k[7] * (t0 * t68))
-            + t42 * (t57 * t75 + t39 * t77 + t35 * t78)
+                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t75) - t5 * t77)
+                    - t0 * t73) + k[17] * t70;
+        let t83 = k[21] * t72;
+        let out_tau1 = t1 * t71 + (s.thdd[0] * k[9] + k[7] * (t0 * t72))
+            + t46 * (t61 * t79 + t43 * t81 + t39 * t82)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t79 + k[19] * t76) + (s.thdd[1] * k[22] + t6 * t67)
-            + t47 * (t55 * t75 - t37 * t77 + t32 * t78)
+        let out_tau2 = t5 * (t83 + k[19] * t80) + (s.thdd[1] * k[22] + t6 * t71)
+            + t51 * (t59 * t79 - t41 * t81 + t36 * t82)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
-            + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
+        let out_tau3 = t2 * (t83 + k[23] * t80) + (s.thdd[2] * k[22] + t3 * t71)
+            + t56 * (t42 * t81 - t60 * t79 + t38 * t82)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -540,112 +545,116 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t13 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t10 * t13 + t4 * t14;
+        let t13 = t12 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
         let t17 = t9 - t7;
-        let t21 = t14 * t11 - t17 * t13;
-        let t25 = t15 * t15 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t16 = T::from_f64(0.5) / t12;
-        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
-        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
-        let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t22 = t16 * (t17 * t19 - t11 * t18);
-        let t23 = t15 * t20 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t18 = t15 * t11 - t17 * t14;
+        let t19 = t16 * t16 + t18 * t18 + t13;
+        let t20 = t17 * t17 + t10 * t10 + t15 * t15;
+        let t21 = t11 * t11 + t4 * t4 + t14 * t14;
+        let t22 = t4 * t20 + t10 * t21;
+        let t23 = t17 * t21 - t11 * t20;
+        let t24 = -t22;
+        let t25 = t18 * t24 - t16 * t23;
+        let t26 = t13 * (t19 * k[28] - (t22 * t22 + t23 * t23)) - t25 * t25;
         let out_fk_disc = t26;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t13 * t19;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = T::from_f64(0.5) / t12;
+        let t27 = t26.sqrt();
+        let t32 = t29 * t27;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = t27 * (T::from_f64(1.0) / t26);
-        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t30 = t15 * t29;
-        let t31 = t22 - t21 * t29;
-        let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t33 = t20 - t30;
-        let t34 = t17 * t31 - t10 * t33;
-        let t35 = t12 - t32 - t34;
-        let t36 = t12 * t29;
-        let t37 = t11 * t36 + t13 * t33;
-        let t38 = t14 * t33 + t17 * t36;
-        let t39 = t21 + t37 - t38;
-        let t40 = t0 * t33 - t1 * t36;
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t43 = s.thd[0] * t42;
-        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
-            - T::from_f64(0.5) * (t33 - t17);
-        let t45 = t36 + t14;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t41;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t33 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t31);
-        let t50 = t36 + t13;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t41;
-        let t53 = s.thd[2] * t52;
-        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = t60
+        let t28 = t27 * (T::from_f64(1.0) / t26) * (t12 + t12);
+        let t30 = t24 * t29;
+        let t31 = t23 * t29;
+        let t33 = (t16 * t30 + t18 * t31 + t32) * (T::from_f64(1.0) / t19);
+        let t34 = t16 * t33;
+        let t35 = t31 - t18 * t33;
+        let t36 = t4 * (t34 - t30) - t11 * t35;
+        let t37 = t30 - t34;
+        let t38 = t17 * t35 - t10 * t37;
+        let t39 = t12 - t36 - t38;
+        let t40 = t12 * t33;
+        let t41 = t11 * t40 + t14 * t37;
+        let t42 = t15 * t37 + t17 * t40;
+        let t43 = t18 + t41 - t42;
+        let t44 = t0 * t37 - t1 * t40;
+        let t45 = k[0] * t28;
+        let t46 = t44 * t45;
+        let t47 = s.thd[0] * t46;
+        let t48 = T::from_f64(0.8660254037844386) * (t35 - t10)
+            - T::from_f64(0.5) * (t37 - t17);
+        let t49 = t40 + t15;
+        let t50 = t5 * t48 - t6 * t49;
+        let t51 = t50 * t45;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t37 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t35);
+        let t54 = t40 + t14;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t45;
+        let t57 = s.thd[2] * t56;
+        let t58 = t43 * t47 - t41 * t52 + t42 * t57;
+        let t59 = t14 * t35 - t4 * t40;
+        let t60 = t10 * t40 + t15 * t35;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t39 * t47 + t36 * t52 + t38 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
-                        + s.thd[0] * (k[0] + t1 * t33 + t0 * t36)) + s.thdd[0] * t40);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t58;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t1 * t63 + t0 * t62)
+                        + s.thd[0] * (k[0] + t1 * t37 + t0 * t40)) + s.thdd[0] * t44);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t62;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t6 * t63 + t5 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t6 * t48 + t5 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
-        let t66 = t28 * (t35 * t61 + t32 * t64 + t34 * t65);
-        let t67 = k[7] * t66 - k[8];
-        let t68 = t28 * (t57 * t61 + t55 * t64 - t56 * t65);
-        let t69 = s.thd[0] * s.thd[0];
-        let t70 = s.thdd[1] * t5;
-        let t71 = s.thd[2] * s.thd[2];
-        let t72 = s.thdd[2] * t2 + t3 * t71;
-        let t73 = s.thd[1] * s.thd[1];
-        let t74 = t6 * t73;
-        let t75 = k[7] * (s.thdd[0] * t0 + t1 * t69)
-            + (k[17] * t68 - (t70 + t72 + t74) * k[18]);
-        let t76 = t28 * (t39 * t61 - t37 * t64 + t38 * t65);
-        let t77 = k[17] * t76 - (t72 - t70 - t74) * k[19];
-        let t78 = k[20]
+                    * (T::from_f64(2.0) * (t3 * t63 - t2 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t3 * t53 + t2 * t54)) + s.thdd[2] * t55);
+        let t70 = t28 * (t39 * t65 + t36 * t68 + t38 * t69);
+        let t71 = k[7] * t70 - k[8];
+        let t72 = t28 * (t61 * t65 + t59 * t68 - t60 * t69);
+        let t73 = s.thd[0] * s.thd[0];
+        let t74 = s.thdd[1] * t5;
+        let t75 = s.thd[2] * s.thd[2];
+        let t76 = s.thdd[2] * t2 + t3 * t75;
+        let t77 = s.thd[1] * s.thd[1];
+        let t78 = t6 * t77;
+        let t79 = k[7] * (s.thdd[0] * t0 + t1 * t73)
+            + (k[17] * t72 - (t74 + t76 + t78) * k[18]);
+        let t80 = t28 * (t43 * t65 - t41 * t68 + t42 * t69);
+        let t81 = k[17] * t80 - (t76 - t74 - t78) * k[19];
+        let t82 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t71) - t5 * t73)
-                    - t0 * t69) + k[17] * t66;
-        let t79 = k[21] * t68;
-        let out_tau1 = t1 * t67 + (s.thdd[0] * k[9] + k[7] * (t0 * t68))
-            + t42 * (t57 * t75 + t39 * t77 + t35 * t78)
+                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t75) - t5 * t77)
+                    - t0 * t73) + k[17] * t70;
+        let t83 = k[21] * t72;
+        let out_tau1 = t1 * t71 + (s.thdd[0] * k[9] + k[7] * (t0 * t72))
+            + t46 * (t61 * t79 + t43 * t81 + t39 * t82)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t79 + k[19] * t76) + (s.thdd[1] * k[22] + t6 * t67)
-            + t47 * (t55 * t75 - t37 * t77 + t32 * t78)
+        let out_tau2 = t5 * (t83 + k[19] * t80) + (s.thdd[1] * k[22] + t6 * t71)
+            + t51 * (t59 * t79 - t41 * t81 + t36 * t82)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
-            + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
+        let out_tau3 = t2 * (t83 + k[23] * t80) + (s.thdd[2] * k[22] + t3 * t71)
+            + t56 * (t42 * t81 - t60 * t79 + t38 * t82)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -653,9 +662,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [k[26] + t8 + t33, t31, k[29] * t0 - t36],
-                xd: [t58, t54, t59],
-                xdd: [t68, t76, t66],
+                x: [k[26] + t8 + t37, t35, k[30] * t0 - t40],
+                xd: [t62, t58, t63],
+                xdd: [t72, t80, t70],
             },
         ))
     }
@@ -692,112 +701,116 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t13 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t10 * t13 + t4 * t14;
+        let t13 = t12 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
         let t17 = t9 - t7;
-        let t21 = t14 * t11 - t17 * t13;
-        let t25 = t15 * t15 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t16 = T::from_f64(0.5) / t12;
-        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
-        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
-        let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t22 = t16 * (t17 * t19 - t11 * t18);
-        let t23 = t15 * t20 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t18 = t15 * t11 - t17 * t14;
+        let t19 = t16 * t16 + t18 * t18 + t13;
+        let t20 = t17 * t17 + t10 * t10 + t15 * t15;
+        let t21 = t11 * t11 + t4 * t4 + t14 * t14;
+        let t22 = t4 * t20 + t10 * t21;
+        let t23 = t17 * t21 - t11 * t20;
+        let t24 = -t22;
+        let t25 = t18 * t24 - t16 * t23;
+        let t26 = t13 * (t19 * k[28] - (t22 * t22 + t23 * t23)) - t25 * t25;
         let out_fk_disc = t26;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t13 * t19;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = T::from_f64(0.5) / t12;
+        let t27 = t26.sqrt();
+        let t32 = t29 * t27;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = t27 * (T::from_f64(1.0) / t26);
-        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t30 = t15 * t29;
-        let t31 = t22 - t21 * t29;
-        let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t33 = t20 - t30;
-        let t34 = t17 * t31 - t10 * t33;
-        let t35 = t12 - t32 - t34;
-        let t36 = t12 * t29;
-        let t37 = t11 * t36 + t13 * t33;
-        let t38 = t14 * t33 + t17 * t36;
-        let t39 = t21 + t37 - t38;
-        let t40 = t0 * t33 - t1 * t36;
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t43 = s.thd[0] * t42;
-        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
-            - T::from_f64(0.5) * (t33 - t17);
-        let t45 = t36 + t14;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t41;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t33 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t31);
-        let t50 = t36 + t13;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t41;
-        let t53 = s.thd[2] * t52;
-        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = t60
+        let t28 = t27 * (T::from_f64(1.0) / t26) * (t12 + t12);
+        let t30 = t24 * t29;
+        let t31 = t23 * t29;
+        let t33 = (t16 * t30 + t18 * t31 + t32) * (T::from_f64(1.0) / t19);
+        let t34 = t16 * t33;
+        let t35 = t31 - t18 * t33;
+        let t36 = t4 * (t34 - t30) - t11 * t35;
+        let t37 = t30 - t34;
+        let t38 = t17 * t35 - t10 * t37;
+        let t39 = t12 - t36 - t38;
+        let t40 = t12 * t33;
+        let t41 = t11 * t40 + t14 * t37;
+        let t42 = t15 * t37 + t17 * t40;
+        let t43 = t18 + t41 - t42;
+        let t44 = t0 * t37 - t1 * t40;
+        let t45 = k[0] * t28;
+        let t46 = t44 * t45;
+        let t47 = s.thd[0] * t46;
+        let t48 = T::from_f64(0.8660254037844386) * (t35 - t10)
+            - T::from_f64(0.5) * (t37 - t17);
+        let t49 = t40 + t15;
+        let t50 = t5 * t48 - t6 * t49;
+        let t51 = t50 * t45;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t37 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t35);
+        let t54 = t40 + t14;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t45;
+        let t57 = s.thd[2] * t56;
+        let t58 = t43 * t47 - t41 * t52 + t42 * t57;
+        let t59 = t14 * t35 - t4 * t40;
+        let t60 = t10 * t40 + t15 * t35;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t39 * t47 + t36 * t52 + t38 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
-                        + s.thd[0] * (k[0] + t1 * t33 + t0 * t36)) + s.thdd[0] * t40);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t58;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t1 * t63 + t0 * t62)
+                        + s.thd[0] * (k[0] + t1 * t37 + t0 * t40)) + s.thdd[0] * t44);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t62;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t6 * t63 + t5 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t6 * t48 + t5 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
-        let t66 = t28 * (t35 * t61 + t32 * t64 + t34 * t65);
-        let t67 = k[7] * t66 - k[8];
-        let t68 = t28 * (t57 * t61 + t55 * t64 - t56 * t65);
-        let t69 = s.thd[0] * s.thd[0];
-        let t70 = s.thdd[1] * t5;
-        let t71 = s.thd[2] * s.thd[2];
-        let t72 = s.thdd[2] * t2 + t3 * t71;
-        let t73 = s.thd[1] * s.thd[1];
-        let t74 = t6 * t73;
-        let t75 = k[7] * (s.thdd[0] * t0 + t1 * t69)
-            + (k[17] * t68 - (t70 + t72 + t74) * k[18]) - h_ext[0];
-        let t76 = t28 * (t39 * t61 - t37 * t64 + t38 * t65);
-        let t77 = k[17] * t76 - (t72 - t70 - t74) * k[19] - h_ext[1];
-        let t78 = k[20]
+                    * (T::from_f64(2.0) * (t3 * t63 - t2 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t3 * t53 + t2 * t54)) + s.thdd[2] * t55);
+        let t70 = t28 * (t39 * t65 + t36 * t68 + t38 * t69);
+        let t71 = k[7] * t70 - k[8];
+        let t72 = t28 * (t61 * t65 + t59 * t68 - t60 * t69);
+        let t73 = s.thd[0] * s.thd[0];
+        let t74 = s.thdd[1] * t5;
+        let t75 = s.thd[2] * s.thd[2];
+        let t76 = s.thdd[2] * t2 + t3 * t75;
+        let t77 = s.thd[1] * s.thd[1];
+        let t78 = t6 * t77;
+        let t79 = k[7] * (s.thdd[0] * t0 + t1 * t73)
+            + (k[17] * t72 - (t74 + t76 + t78) * k[18]) - h_ext[0];
+        let t80 = t28 * (t43 * t65 - t41 * t68 + t42 * t69);
+        let t81 = k[17] * t80 - (t76 - t74 - t78) * k[19] - h_ext[1];
+        let t82 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t71) - t5 * t73)
-                    - t0 * t69) + k[17] * t66 - h_ext[2];
-        let t79 = k[21] * t68;
-        let out_tau1 = t1 * t67 + (s.thdd[0] * k[9] + k[7] * (t0 * t68))
-            + t42 * (t57 * t75 + t39 * t77 + t35 * t78)
+                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t75) - t5 * t77)
+                    - t0 * t73) + k[17] * t70 - h_ext[2];
+        let t83 = k[21] * t72;
+        let out_tau1 = t1 * t71 + (s.thdd[0] * k[9] + k[7] * (t0 * t72))
+            + t46 * (t61 * t79 + t43 * t81 + t39 * t82)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t79 + k[19] * t76) + (s.thdd[1] * k[22] + t6 * t67)
-            + t47 * (t55 * t75 - t37 * t77 + t32 * t78)
+        let out_tau2 = t5 * (t83 + k[19] * t80) + (s.thdd[1] * k[22] + t6 * t71)
+            + t51 * (t59 * t79 - t41 * t81 + t36 * t82)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
-            + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
+        let out_tau3 = t2 * (t83 + k[23] * t80) + (s.thdd[2] * k[22] + t3 * t71)
+            + t56 * (t42 * t81 - t60 * t79 + t38 * t82)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -837,112 +850,116 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t13 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t10 * t13 + t4 * t14;
+        let t13 = t12 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
         let t17 = t9 - t7;
-        let t21 = t14 * t11 - t17 * t13;
-        let t25 = t15 * t15 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t16 = T::from_f64(0.5) / t12;
-        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
-        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
-        let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t22 = t16 * (t17 * t19 - t11 * t18);
-        let t23 = t15 * t20 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t18 = t15 * t11 - t17 * t14;
+        let t19 = t16 * t16 + t18 * t18 + t13;
+        let t20 = t17 * t17 + t10 * t10 + t15 * t15;
+        let t21 = t11 * t11 + t4 * t4 + t14 * t14;
+        let t22 = t4 * t20 + t10 * t21;
+        let t23 = t17 * t21 - t11 * t20;
+        let t24 = -t22;
+        let t25 = t18 * t24 - t16 * t23;
+        let t26 = t13 * (t19 * k[28] - (t22 * t22 + t23 * t23)) - t25 * t25;
         let out_fk_disc = t26;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t13 * t19;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = T::from_f64(0.5) / t12;
+        let t27 = t26.sqrt();
+        let t32 = t29 * t27;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = t27 * (T::from_f64(1.0) / t26);
-        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t30 = t15 * t29;
-        let t31 = t22 - t21 * t29;
-        let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t33 = t20 - t30;
-        let t34 = t17 * t31 - t10 * t33;
-        let t35 = t12 - t32 - t34;
-        let t36 = t12 * t29;
-        let t37 = t11 * t36 + t13 * t33;
-        let t38 = t14 * t33 + t17 * t36;
-        let t39 = t21 + t37 - t38;
-        let t40 = t0 * t33 - t1 * t36;
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t43 = s.thd[0] * t42;
-        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
-            - T::from_f64(0.5) * (t33 - t17);
-        let t45 = t36 + t14;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t41;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t33 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t31);
-        let t50 = t36 + t13;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t41;
-        let t53 = s.thd[2] * t52;
-        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = t60
+        let t28 = t27 * (T::from_f64(1.0) / t26) * (t12 + t12);
+        let t30 = t24 * t29;
+        let t31 = t23 * t29;
+        let t33 = (t16 * t30 + t18 * t31 + t32) * (T::from_f64(1.0) / t19);
+        let t34 = t16 * t33;
+        let t35 = t31 - t18 * t33;
+        let t36 = t4 * (t34 - t30) - t11 * t35;
+        let t37 = t30 - t34;
+        let t38 = t17 * t35 - t10 * t37;
+        let t39 = t12 - t36 - t38;
+        let t40 = t12 * t33;
+        let t41 = t11 * t40 + t14 * t37;
+        let t42 = t15 * t37 + t17 * t40;
+        let t43 = t18 + t41 - t42;
+        let t44 = t0 * t37 - t1 * t40;
+        let t45 = k[0] * t28;
+        let t46 = t44 * t45;
+        let t47 = s.thd[0] * t46;
+        let t48 = T::from_f64(0.8660254037844386) * (t35 - t10)
+            - T::from_f64(0.5) * (t37 - t17);
+        let t49 = t40 + t15;
+        let t50 = t5 * t48 - t6 * t49;
+        let t51 = t50 * t45;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t37 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t35);
+        let t54 = t40 + t14;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t45;
+        let t57 = s.thd[2] * t56;
+        let t58 = t43 * t47 - t41 * t52 + t42 * t57;
+        let t59 = t14 * t35 - t4 * t40;
+        let t60 = t10 * t40 + t15 * t35;
+        let t61 = t16 - t59 + t60;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t39 * t47 + t36 * t52 + t38 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
-                        + s.thd[0] * (k[0] + t1 * t33 + t0 * t36)) + s.thdd[0] * t40);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t58;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t1 * t63 + t0 * t62)
+                        + s.thd[0] * (k[0] + t1 * t37 + t0 * t40)) + s.thdd[0] * t44);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t62;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t6 * t63 + t5 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t6 * t48 + t5 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
-        let t66 = t28 * (t35 * t61 + t32 * t64 + t34 * t65);
-        let t67 = k[7] * t66 - k[8];
-        let t68 = t28 * (t57 * t61 + t55 * t64 - t56 * t65);
-        let t69 = s.thd[0] * s.thd[0];
-        let t70 = s.thdd[1] * t5;
-        let t71 = s.thd[2] * s.thd[2];
-        let t72 = s.thdd[2] * t2 + t3 * t71;
-        let t73 = s.thd[1] * s.thd[1];
-        let t74 = t6 * t73;
-        let t75 = k[7] * (s.thdd[0] * t0 + t1 * t69)
-            + (k[17] * t68 - (t70 + t72 + t74) * k[18]) - h_ext[0];
-        let t76 = t28 * (t39 * t61 - t37 * t64 + t38 * t65);
-        let t77 = k[17] * t76 - (t72 - t70 - t74) * k[19] - h_ext[1];
-        let t78 = k[20]
+                    * (T::from_f64(2.0) * (t3 * t63 - t2 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t3 * t53 + t2 * t54)) + s.thdd[2] * t55);
+        let t70 = t28 * (t39 * t65 + t36 * t68 + t38 * t69);
+        let t71 = k[7] * t70 - k[8];
+        let t72 = t28 * (t61 * t65 + t59 * t68 - t60 * t69);
+        let t73 = s.thd[0] * s.thd[0];
+        let t74 = s.thdd[1] * t5;
+        let t75 = s.thd[2] * s.thd[2];
+        let t76 = s.thdd[2] * t2 + t3 * t75;
+        let t77 = s.thd[1] * s.thd[1];
+        let t78 = t6 * t77;
+        let t79 = k[7] * (s.thdd[0] * t0 + t1 * t73)
+            + (k[17] * t72 - (t74 + t76 + t78) * k[18]) - h_ext[0];
+        let t80 = t28 * (t43 * t65 - t41 * t68 + t42 * t69);
+        let t81 = k[17] * t80 - (t76 - t74 - t78) * k[19] - h_ext[1];
+        let t82 = k[20]
             + k[7]
                 * (s.thdd[0] * t1
-                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t71) - t5 * t73)
-                    - t0 * t69) + k[17] * t66 - h_ext[2];
-        let t79 = k[21] * t68;
-        let out_tau1 = t1 * t67 + (s.thdd[0] * k[9] + k[7] * (t0 * t68))
-            + t42 * (t57 * t75 + t39 * t77 + t35 * t78)
+                    + (s.thdd[1] * t6 + (s.thdd[2] * t3 - t2 * t75) - t5 * t77)
+                    - t0 * t73) + k[17] * t70 - h_ext[2];
+        let t83 = k[21] * t72;
+        let out_tau1 = t1 * t71 + (s.thdd[0] * k[9] + k[7] * (t0 * t72))
+            + t46 * (t61 * t79 + t43 * t81 + t39 * t82)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t79 + k[19] * t76) + (s.thdd[1] * k[22] + t6 * t67)
-            + t47 * (t55 * t75 - t37 * t77 + t32 * t78)
+        let out_tau2 = t5 * (t83 + k[19] * t80) + (s.thdd[1] * k[22] + t6 * t71)
+            + t51 * (t59 * t79 - t41 * t81 + t36 * t82)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t79 + k[23] * t76) + (s.thdd[2] * k[22] + t3 * t67)
-            + t52 * (t38 * t77 - t56 * t75 + t34 * t78)
+        let out_tau3 = t2 * (t83 + k[23] * t80) + (s.thdd[2] * k[22] + t3 * t71)
+            + t56 * (t42 * t81 - t60 * t79 + t38 * t82)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -950,9 +967,9 @@ impl<T: Real> Full<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [k[26] + t8 + t33, t31, k[29] * t0 - t36],
-                xd: [t58, t54, t59],
-                xdd: [t68, t76, t66],
+                x: [k[26] + t8 + t37, t35, k[30] * t0 - t40],
+                xd: [t62, t58, t63],
+                xdd: [t72, t80, t70],
             },
         ))
     }
@@ -978,7 +995,7 @@ impl<T: Real> Full<T> {
         let t2 = s.x[0] - k[26];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
+        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[31] - k[24]) * k[32];
         let t8 = t4 - t6 * t6;
         let out_disc1 = t8;
         if !(out_disc1 >= self.tol[3]) {
@@ -989,8 +1006,8 @@ impl<T: Real> Full<T> {
         let t22 = t20 - t21 - k[26];
         let t23 = t1 + t22 * t22;
         let t25 = s.x[0] * (s.x[0] - k[10]);
-        let t26 = t1 + k[33];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
+        let t26 = t1 + k[34];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[33]) + t26)) * k[32];
         let t28 = t23 - t27 * t27;
         let out_disc2 = t28;
         if !(out_disc2 >= self.tol[3]) {
@@ -998,7 +1015,7 @@ impl<T: Real> Full<T> {
         }
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[33]))) * k[32];
         let t36 = t33 - t35 * t35;
         let out_disc3 = t36;
         if !(out_disc3 >= self.tol[3]) {
@@ -1141,7 +1158,7 @@ impl<T: Real> Full<T> {
         let t2 = s.x[0] - k[26];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
+        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[31] - k[24]) * k[32];
         let t8 = t4 - t6 * t6;
         let out_disc1 = t8;
         if !(out_disc1 >= self.tol[3]) {
@@ -1152,8 +1169,8 @@ impl<T: Real> Full<T> {
         let t22 = t20 - t21 - k[26];
         let t23 = t1 + t22 * t22;
         let t25 = s.x[0] * (s.x[0] - k[10]);
-        let t26 = t1 + k[33];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
+        let t26 = t1 + k[34];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[33]) + t26)) * k[32];
         let t28 = t23 - t27 * t27;
         let out_disc2 = t28;
         if !(out_disc2 >= self.tol[3]) {
@@ -1161,7 +1178,7 @@ impl<T: Real> Full<T> {
         }
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[33]))) * k[32];
         let t36 = t33 - t35 * t35;
         let out_disc3 = t36;
         if !(out_disc3 >= self.tol[3]) {
@@ -1313,7 +1330,7 @@ impl<T: Real> Full<T> {
         let t2 = s.x[0] - k[26];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
+        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[31] - k[24]) * k[32];
         let t8 = t4 - t6 * t6;
         let out_disc1 = t8;
         if !(out_disc1 >= self.tol[3]) {
@@ -1324,8 +1341,8 @@ impl<T: Real> Full<T> {
         let t22 = t20 - t21 - k[26];
         let t23 = t1 + t22 * t22;
         let t25 = s.x[0] * (s.x[0] - k[10]);
-        let t26 = t1 + k[33];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
+        let t26 = t1 + k[34];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[33]) + t26)) * k[32];
         let t28 = t23 - t27 * t27;
         let out_disc2 = t28;
         if !(out_disc2 >= self.tol[3]) {
@@ -1333,7 +1350,7 @@ impl<T: Real> Full<T> {
         }
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[33]))) * k[32];
         let t36 = t33 - t35 * t35;
         let out_disc3 = t36;
         if !(out_disc3 >= self.tol[3]) {
@@ -1478,7 +1495,7 @@ impl<T: Real> Full<T> {
         let t2 = s.x[0] - k[26];
         let t3 = t2 * t2;
         let t4 = t1 + t3;
-        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[30] - k[24]) * k[31];
+        let t6 = (t1 + (s.x[1] * s.x[1] + t3) + k[31] - k[24]) * k[32];
         let t8 = t4 - t6 * t6;
         let out_disc1 = t8;
         if !(out_disc1 >= self.tol[3]) {
@@ -1489,8 +1506,8 @@ impl<T: Real> Full<T> {
         let t22 = t20 - t21 - k[26];
         let t23 = t1 + t22 * t22;
         let t25 = s.x[0] * (s.x[0] - k[10]);
-        let t26 = t1 + k[33];
-        let t27 = (t25 + (s.x[1] * (s.x[1] + k[32]) + t26)) * k[31];
+        let t26 = t1 + k[34];
+        let t27 = (t25 + (s.x[1] * (s.x[1] + k[33]) + t26)) * k[32];
         let t28 = t23 - t27 * t27;
         let out_disc2 = t28;
         if !(out_disc2 >= self.tol[3]) {
@@ -1498,7 +1515,7 @@ impl<T: Real> Full<T> {
         }
         let t32 = k[10] - t21 - t20;
         let t33 = t1 + t32 * t32;
-        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[32]))) * k[31];
+        let t35 = (t25 + (t26 + s.x[1] * (s.x[1] - k[33]))) * k[32];
         let t36 = t33 - t35 * t35;
         let out_disc3 = t36;
         if !(out_disc3 >= self.tol[3]) {
@@ -1654,172 +1671,176 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t13 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t10 * t13 + t4 * t14;
+        let t13 = t12 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
         let t17 = t9 - t7;
-        let t21 = t14 * t11 - t17 * t13;
-        let t25 = t15 * t15 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t16 = T::from_f64(0.5) / t12;
-        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
-        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
-        let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t22 = t16 * (t17 * t19 - t11 * t18);
-        let t23 = t15 * t20 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t18 = t15 * t11 - t17 * t14;
+        let t19 = t16 * t16 + t18 * t18 + t13;
+        let t20 = t17 * t17 + t10 * t10 + t15 * t15;
+        let t21 = t11 * t11 + t4 * t4 + t14 * t14;
+        let t22 = t4 * t20 + t10 * t21;
+        let t23 = t17 * t21 - t11 * t20;
+        let t24 = -t22;
+        let t25 = t18 * t24 - t16 * t23;
+        let t26 = t13 * (t19 * k[28] - (t22 * t22 + t23 * t23)) - t25 * t25;
         let out_fk_disc = t26;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t13 * t19;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = T::from_f64(0.5) / t12;
+        let t27 = t26.sqrt();
+        let t32 = t29 * t27;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t30 = t15 * t29;
-        let t33 = t20 - t30;
-        let t36 = t12 * t29;
-        let t40 = t0 * t33 - t1 * t36;
-        let t31 = t22 - t21 * t29;
-        let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t34 = t17 * t31 - t10 * t33;
-        let t35 = t12 - t32 - t34;
-        let t28 = t27 * (T::from_f64(1.0) / t26);
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t82 = t35 * t42;
-        let t83 = t28 * (t1 * k[7] + k[17] * t82);
-        let t37 = t11 * t36 + t13 * t33;
-        let t38 = t14 * t33 + t17 * t36;
-        let t39 = t21 + t37 - t38;
-        let t84 = t39 * t42;
-        let t85 = t28 * (k[17] * t84);
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
-        let t86 = t57 * t42;
-        let t87 = t28 * (t0 * k[7] + k[17] * t86);
-        let t88 = k[7] * t82;
-        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
-            + t0 * (k[7] * t86);
-        let out_pd1 = t89;
+        let t30 = t24 * t29;
+        let t31 = t23 * t29;
+        let t33 = (t16 * t30 + t18 * t31 + t32) * (T::from_f64(1.0) / t19);
+        let t34 = t16 * t33;
+        let t37 = t30 - t34;
+        let t40 = t12 * t33;
+        let t44 = t0 * t37 - t1 * t40;
+        let t35 = t31 - t18 * t33;
+        let t36 = t4 * (t34 - t30) - t11 * t35;
+        let t38 = t17 * t35 - t10 * t37;
+        let t39 = t12 - t36 - t38;
+        let t28 = t27 * (T::from_f64(1.0) / t26) * (t12 + t12);
+        let t45 = k[0] * t28;
+        let t46 = t44 * t45;
+        let t86 = t39 * t46;
+        let t87 = t28 * (t1 * k[7] + k[17] * t86);
+        let t41 = t11 * t40 + t14 * t37;
+        let t42 = t15 * t37 + t17 * t40;
+        let t43 = t18 + t41 - t42;
+        let t88 = t43 * t46;
+        let t89 = t28 * (k[17] * t88);
+        let t59 = t14 * t35 - t4 * t40;
+        let t60 = t10 * t40 + t15 * t35;
+        let t61 = t16 - t59 + t60;
+        let t90 = t61 * t46;
+        let t91 = t28 * (t0 * k[7] + k[17] * t90);
+        let t92 = k[7] * t86;
+        let t93 = k[9] + t44 * (k[0] * (t39 * t87 + t43 * t89 + t61 * t91)) + t1 * t92
+            + t0 * (k[7] * t90);
+        let out_pd1 = t93;
         if !(out_pd1 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
-            - T::from_f64(0.5) * (t33 - t17);
-        let t45 = t36 + t14;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t41;
-        let t95 = t32 * t47;
-        let t96 = t28 * (t6 * k[7] + k[17] * t95);
-        let t97 = -t37;
-        let t98 = t97 * t47;
-        let t99 = t28 * (t5 * k[19] + k[17] * t98);
-        let t100 = t55 * t47;
-        let t101 = t28 * (t5 * k[21] + k[17] * t100);
-        let t102 = k[7] * t95;
-        let t103 = k[19] * t98;
-        let t104 = k[18] * t100;
-        let t91 = k[19] * t84;
-        let t92 = k[18] * t86;
-        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
-            + t5 * (t91 - t92);
-        let t90 = T::from_f64(1.0) / t89;
-        let t94 = t93 * t90;
-        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
-            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
-        let out_pd2 = t105;
+        let t48 = T::from_f64(0.8660254037844386) * (t35 - t10)
+            - T::from_f64(0.5) * (t37 - t17);
+        let t49 = t40 + t15;
+        let t50 = t5 * t48 - t6 * t49;
+        let t51 = t50 * t45;
+        let t99 = t36 * t51;
+        let t100 = t28 * (t6 * k[7] + k[17] * t99);
+        let t101 = -t41;
+        let t102 = t101 * t51;
+        let t103 = t28 * (t5 * k[19] + k[17] * t102);
+        let t104 = t59 * t51;
+        let t105 = t28 * (t5 * k[21] + k[17] * t104);
+        let t106 = k[7] * t99;
+        let t107 = k[19] * t102;
+        let t108 = k[18] * t104;
+        let t95 = k[19] * t88;
+        let t96 = k[18] * t90;
+        let t97 = t50 * (k[0] * (t36 * t87 - t41 * t89 + t59 * t91)) + t6 * t92
+            + t5 * (t95 - t96);
+        let t94 = T::from_f64(1.0) / t93;
+        let t98 = t97 * t94;
+        let t109 = k[22] + t50 * (k[0] * (t36 * t100 + t101 * t103 + t59 * t105))
+            + t6 * t106 + t5 * (t107 - t108) - t97 * t98;
+        let out_pd2 = t109;
         if !(out_pd2 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t49 = T::from_f64(-0.5) * (t33 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t31);
-        let t50 = t36 + t13;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t41;
-        let t113 = t34 * t52;
-        let t114 = t38 * t52;
-        let t115 = -t56;
-        let t116 = t115 * t52;
-        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
-            - t2 * (t91 + t92);
-        let t110 = t109 * t90;
-        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
-            - t2 * (t103 + t104) - t93 * t110;
-        let t106 = T::from_f64(1.0) / t105;
-        let t112 = t106 * t111;
-        let t117 = k[22]
-            + t51
+        let t53 = T::from_f64(-0.5) * (t37 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t35);
+        let t54 = t40 + t14;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t45;
+        let t117 = t38 * t56;
+        let t118 = t42 * t56;
+        let t119 = -t60;
+        let t120 = t119 * t56;
+        let t113 = t55 * (k[0] * (t38 * t87 + t42 * t89 - t60 * t91)) + t3 * t92
+            - t2 * (t95 + t96);
+        let t114 = t113 * t94;
+        let t115 = t55 * (k[0] * (t38 * t100 + t42 * t103 - t60 * t105)) + t3 * t106
+            - t2 * (t107 + t108) - t97 * t114;
+        let t110 = T::from_f64(1.0) / t109;
+        let t116 = t110 * t115;
+        let t121 = k[22]
+            + t55
                 * (k[0]
-                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
-                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
-                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
-            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
-            - t111 * t112;
-        let out_pd3 = t117;
+                    * (t38 * (t28 * (t3 * k[7] + k[17] * t117))
+                        + t42 * (t28 * (t2 * k[23] + k[17] * t118))
+                        + t119 * (t28 * (t2 * k[21] + k[17] * t120))))
+            + t3 * (k[7] * t117) - t2 * (k[19] * t118 + k[18] * t120) - t113 * t114
+            - t115 * t116;
+        let out_pd3 = t121;
         if !(out_pd3 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t43 = thd[0] * t42;
-        let t48 = thd[1] * t47;
-        let t53 = thd[2] * t52;
-        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = thd[0]
-            * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
-                + thd[0] * (k[0] + t1 * t33 + t0 * t36));
-        let t62 = t60 + k[0] * t61;
-        let t63 = T::from_f64(0.8660254037844386) * t54;
-        let t64 = T::from_f64(0.5) * t58;
-        let t65 = thd[1]
-            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
-                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
-        let t66 = t60 + k[0] * t65;
-        let t67 = thd[2]
-            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
-                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
-        let t68 = t60 + k[0] * t67;
-        let t69 = t28 * (t35 * t62 + t32 * t66 + t34 * t68);
-        let t70 = k[7] * t69 - k[8];
-        let t71 = t28 * (t57 * t62 + t55 * t66 - t56 * t68);
-        let t72 = thd[0] * thd[0];
-        let t73 = thd[2] * thd[2];
-        let t74 = t3 * t73;
-        let t75 = thd[1] * thd[1];
-        let t76 = t6 * t75;
-        let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76));
-        let t78 = t28 * (t39 * t62 - t37 * t66 + t38 * t68);
-        let t79 = k[17] * t78 - k[19] * (t74 - t76);
-        let t80 = k[20] - k[7] * (t2 * t73 + (t5 * t75 + t0 * t72)) + k[17] * t69;
-        let t81 = tau[0]
+        let t47 = thd[0] * t46;
+        let t52 = thd[1] * t51;
+        let t57 = thd[2] * t56;
+        let t58 = t43 * t47 - t41 * t52 + t42 * t57;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t39 * t47 + t36 * t52 + t38 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t63 + t0 * t62)
+                + thd[0] * (k[0] + t1 * t37 + t0 * t40));
+        let t66 = t64 + k[0] * t65;
+        let t67 = T::from_f64(0.8660254037844386) * t58;
+        let t68 = T::from_f64(0.5) * t62;
+        let t69 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t63 + t5 * (t67 - t68))
+                + thd[1] * (k[0] + t6 * t48 + t5 * t49));
+        let t70 = t64 + k[0] * t69;
+        let t71 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t63 - t2 * (t68 + t67))
+                + thd[2] * (k[0] + t3 * t53 + t2 * t54));
+        let t72 = t64 + k[0] * t71;
+        let t73 = t28 * (t39 * t66 + t36 * t70 + t38 * t72);
+        let t74 = k[7] * t73 - k[8];
+        let t75 = t28 * (t61 * t66 + t59 * t70 - t60 * t72);
+        let t76 = thd[0] * thd[0];
+        let t77 = thd[2] * thd[2];
+        let t78 = t3 * t77;
+        let t79 = thd[1] * thd[1];
+        let t80 = t6 * t79;
+        let t81 = k[7] * (t1 * t76) + (k[17] * t75 - k[18] * (t78 + t80));
+        let t82 = t28 * (t43 * t66 - t41 * t70 + t42 * t72);
+        let t83 = k[17] * t82 - k[19] * (t78 - t80);
+        let t84 = k[20] - k[7] * (t2 * t77 + (t5 * t79 + t0 * t76)) + k[17] * t73;
+        let t85 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t70 + k[7] * (t0 * t71)
-                    + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
-        let t107 = k[21] * t71;
-        let t108 = tau[1]
+                + (t1 * t74 + k[7] * (t0 * t75)
+                    + t46 * (t61 * t81 + t43 * t83 + t39 * t84)));
+        let t111 = k[21] * t75;
+        let t112 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t107 + k[19] * t78) + t6 * t70
-                    + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
-        let t118 = T::from_f64(1.0) / t117
+                + (t5 * (t111 + k[19] * t82) + t6 * t74
+                    + t51 * (t59 * t81 - t41 * t83 + t36 * t84))) - t85 * t98;
+        let t122 = T::from_f64(1.0) / t121
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t107 + k[23] * t78) + t3 * t70
-                        + t52 * (t38 * t79 - t56 * t77 + t34 * t80))) - t81 * t110
-                - t112 * t108);
-        let t119 = t106 * t108 - t112 * t118;
-        let t120 = t81 * t90 - t94 * t119 - t110 * t118;
-        let out_acc1 = t120;
-        let out_acc2 = t119;
-        let out_acc3 = t118;
+                    + (t2 * (t111 + k[23] * t82) + t3 * t74
+                        + t56 * (t42 * t83 - t60 * t81 + t38 * t84))) - t85 * t114
+                - t116 * t112);
+        let t123 = t110 * t112 - t116 * t122;
+        let t124 = t85 * t94 - t98 * t123 - t114 * t122;
+        let out_acc1 = t124;
+        let out_acc2 = t123;
+        let out_acc3 = t122;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1856,187 +1877,191 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t13 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t10 * t13 + t4 * t14;
+        let t13 = t12 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
         let t17 = t9 - t7;
-        let t21 = t14 * t11 - t17 * t13;
-        let t25 = t15 * t15 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t16 = T::from_f64(0.5) / t12;
-        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
-        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
-        let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t22 = t16 * (t17 * t19 - t11 * t18);
-        let t23 = t15 * t20 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t18 = t15 * t11 - t17 * t14;
+        let t19 = t16 * t16 + t18 * t18 + t13;
+        let t20 = t17 * t17 + t10 * t10 + t15 * t15;
+        let t21 = t11 * t11 + t4 * t4 + t14 * t14;
+        let t22 = t4 * t20 + t10 * t21;
+        let t23 = t17 * t21 - t11 * t20;
+        let t24 = -t22;
+        let t25 = t18 * t24 - t16 * t23;
+        let t26 = t13 * (t19 * k[28] - (t22 * t22 + t23 * t23)) - t25 * t25;
         let out_fk_disc = t26;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t13 * t19;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = T::from_f64(0.5) / t12;
+        let t27 = t26.sqrt();
+        let t32 = t29 * t27;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t30 = t15 * t29;
-        let t33 = t20 - t30;
-        let t36 = t12 * t29;
-        let t40 = t0 * t33 - t1 * t36;
-        let t31 = t22 - t21 * t29;
-        let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t34 = t17 * t31 - t10 * t33;
-        let t35 = t12 - t32 - t34;
-        let t28 = t27 * (T::from_f64(1.0) / t26);
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t82 = t35 * t42;
-        let t83 = t28 * (t1 * k[7] + k[17] * t82);
-        let t37 = t11 * t36 + t13 * t33;
-        let t38 = t14 * t33 + t17 * t36;
-        let t39 = t21 + t37 - t38;
-        let t84 = t39 * t42;
-        let t85 = t28 * (k[17] * t84);
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
-        let t86 = t57 * t42;
-        let t87 = t28 * (t0 * k[7] + k[17] * t86);
-        let t88 = k[7] * t82;
-        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
-            + t0 * (k[7] * t86);
-        let out_pd1 = t89;
+        let t30 = t24 * t29;
+        let t31 = t23 * t29;
+        let t33 = (t16 * t30 + t18 * t31 + t32) * (T::from_f64(1.0) / t19);
+        let t34 = t16 * t33;
+        let t37 = t30 - t34;
+        let t40 = t12 * t33;
+        let t44 = t0 * t37 - t1 * t40;
+        let t35 = t31 - t18 * t33;
+        let t36 = t4 * (t34 - t30) - t11 * t35;
+        let t38 = t17 * t35 - t10 * t37;
+        let t39 = t12 - t36 - t38;
+        let t28 = t27 * (T::from_f64(1.0) / t26) * (t12 + t12);
+        let t45 = k[0] * t28;
+        let t46 = t44 * t45;
+        let t86 = t39 * t46;
+        let t87 = t28 * (t1 * k[7] + k[17] * t86);
+        let t41 = t11 * t40 + t14 * t37;
+        let t42 = t15 * t37 + t17 * t40;
+        let t43 = t18 + t41 - t42;
+        let t88 = t43 * t46;
+        let t89 = t28 * (k[17] * t88);
+        let t59 = t14 * t35 - t4 * t40;
+        let t60 = t10 * t40 + t15 * t35;
+        let t61 = t16 - t59 + t60;
+        let t90 = t61 * t46;
+        let t91 = t28 * (t0 * k[7] + k[17] * t90);
+        let t92 = k[7] * t86;
+        let t93 = k[9] + t44 * (k[0] * (t39 * t87 + t43 * t89 + t61 * t91)) + t1 * t92
+            + t0 * (k[7] * t90);
+        let out_pd1 = t93;
         if !(out_pd1 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
-            - T::from_f64(0.5) * (t33 - t17);
-        let t45 = t36 + t14;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t41;
-        let t95 = t32 * t47;
-        let t96 = t28 * (t6 * k[7] + k[17] * t95);
-        let t97 = -t37;
-        let t98 = t97 * t47;
-        let t99 = t28 * (t5 * k[19] + k[17] * t98);
-        let t100 = t55 * t47;
-        let t101 = t28 * (t5 * k[21] + k[17] * t100);
-        let t102 = k[7] * t95;
-        let t103 = k[19] * t98;
-        let t104 = k[18] * t100;
-        let t91 = k[19] * t84;
-        let t92 = k[18] * t86;
-        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
-            + t5 * (t91 - t92);
-        let t90 = T::from_f64(1.0) / t89;
-        let t94 = t93 * t90;
-        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
-            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
-        let out_pd2 = t105;
+        let t48 = T::from_f64(0.8660254037844386) * (t35 - t10)
+            - T::from_f64(0.5) * (t37 - t17);
+        let t49 = t40 + t15;
+        let t50 = t5 * t48 - t6 * t49;
+        let t51 = t50 * t45;
+        let t99 = t36 * t51;
+        let t100 = t28 * (t6 * k[7] + k[17] * t99);
+        let t101 = -t41;
+        let t102 = t101 * t51;
+        let t103 = t28 * (t5 * k[19] + k[17] * t102);
+        let t104 = t59 * t51;
+        let t105 = t28 * (t5 * k[21] + k[17] * t104);
+        let t106 = k[7] * t99;
+        let t107 = k[19] * t102;
+        let t108 = k[18] * t104;
+        let t95 = k[19] * t88;
+        let t96 = k[18] * t90;
+        let t97 = t50 * (k[0] * (t36 * t87 - t41 * t89 + t59 * t91)) + t6 * t92
+            + t5 * (t95 - t96);
+        let t94 = T::from_f64(1.0) / t93;
+        let t98 = t97 * t94;
+        let t109 = k[22] + t50 * (k[0] * (t36 * t100 + t101 * t103 + t59 * t105))
+            + t6 * t106 + t5 * (t107 - t108) - t97 * t98;
+        let out_pd2 = t109;
         if !(out_pd2 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t49 = T::from_f64(-0.5) * (t33 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t31);
-        let t50 = t36 + t13;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t41;
-        let t113 = t34 * t52;
-        let t114 = t38 * t52;
-        let t115 = -t56;
-        let t116 = t115 * t52;
-        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
-            - t2 * (t91 + t92);
-        let t110 = t109 * t90;
-        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
-            - t2 * (t103 + t104) - t93 * t110;
-        let t106 = T::from_f64(1.0) / t105;
-        let t112 = t106 * t111;
-        let t117 = k[22]
-            + t51
+        let t53 = T::from_f64(-0.5) * (t37 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t35);
+        let t54 = t40 + t14;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t45;
+        let t117 = t38 * t56;
+        let t118 = t42 * t56;
+        let t119 = -t60;
+        let t120 = t119 * t56;
+        let t113 = t55 * (k[0] * (t38 * t87 + t42 * t89 - t60 * t91)) + t3 * t92
+            - t2 * (t95 + t96);
+        let t114 = t113 * t94;
+        let t115 = t55 * (k[0] * (t38 * t100 + t42 * t103 - t60 * t105)) + t3 * t106
+            - t2 * (t107 + t108) - t97 * t114;
+        let t110 = T::from_f64(1.0) / t109;
+        let t116 = t110 * t115;
+        let t121 = k[22]
+            + t55
                 * (k[0]
-                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
-                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
-                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
-            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
-            - t111 * t112;
-        let out_pd3 = t117;
+                    * (t38 * (t28 * (t3 * k[7] + k[17] * t117))
+                        + t42 * (t28 * (t2 * k[23] + k[17] * t118))
+                        + t119 * (t28 * (t2 * k[21] + k[17] * t120))))
+            + t3 * (k[7] * t117) - t2 * (k[19] * t118 + k[18] * t120) - t113 * t114
+            - t115 * t116;
+        let out_pd3 = t121;
         if !(out_pd3 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t43 = thd[0] * t42;
-        let t48 = thd[1] * t47;
-        let t53 = thd[2] * t52;
-        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = thd[0]
-            * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
-                + thd[0] * (k[0] + t1 * t33 + t0 * t36));
-        let t62 = t60 + k[0] * t61;
-        let t63 = T::from_f64(0.8660254037844386) * t54;
-        let t64 = T::from_f64(0.5) * t58;
-        let t65 = thd[1]
-            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
-                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
-        let t66 = t60 + k[0] * t65;
-        let t67 = thd[2]
-            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
-                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
-        let t68 = t60 + k[0] * t67;
-        let t69 = t28 * (t35 * t62 + t32 * t66 + t34 * t68);
-        let t70 = k[7] * t69 - k[8];
-        let t71 = t28 * (t57 * t62 + t55 * t66 - t56 * t68);
-        let t72 = thd[0] * thd[0];
-        let t73 = thd[2] * thd[2];
-        let t74 = t3 * t73;
-        let t75 = thd[1] * thd[1];
-        let t76 = t6 * t75;
-        let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76));
-        let t78 = t28 * (t39 * t62 - t37 * t66 + t38 * t68);
-        let t79 = k[17] * t78 - k[19] * (t74 - t76);
-        let t80 = k[20] - k[7] * (t2 * t73 + (t5 * t75 + t0 * t72)) + k[17] * t69;
-        let t81 = tau[0]
+        let t47 = thd[0] * t46;
+        let t52 = thd[1] * t51;
+        let t57 = thd[2] * t56;
+        let t58 = t43 * t47 - t41 * t52 + t42 * t57;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t39 * t47 + t36 * t52 + t38 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t63 + t0 * t62)
+                + thd[0] * (k[0] + t1 * t37 + t0 * t40));
+        let t66 = t64 + k[0] * t65;
+        let t67 = T::from_f64(0.8660254037844386) * t58;
+        let t68 = T::from_f64(0.5) * t62;
+        let t69 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t63 + t5 * (t67 - t68))
+                + thd[1] * (k[0] + t6 * t48 + t5 * t49));
+        let t70 = t64 + k[0] * t69;
+        let t71 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t63 - t2 * (t68 + t67))
+                + thd[2] * (k[0] + t3 * t53 + t2 * t54));
+        let t72 = t64 + k[0] * t71;
+        let t73 = t28 * (t39 * t66 + t36 * t70 + t38 * t72);
+        let t74 = k[7] * t73 - k[8];
+        let t75 = t28 * (t61 * t66 + t59 * t70 - t60 * t72);
+        let t76 = thd[0] * thd[0];
+        let t77 = thd[2] * thd[2];
+        let t78 = t3 * t77;
+        let t79 = thd[1] * thd[1];
+        let t80 = t6 * t79;
+        let t81 = k[7] * (t1 * t76) + (k[17] * t75 - k[18] * (t78 + t80));
+        let t82 = t28 * (t43 * t66 - t41 * t70 + t42 * t72);
+        let t83 = k[17] * t82 - k[19] * (t78 - t80);
+        let t84 = k[20] - k[7] * (t2 * t77 + (t5 * t79 + t0 * t76)) + k[17] * t73;
+        let t85 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t70 + k[7] * (t0 * t71)
-                    + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
-        let t107 = k[21] * t71;
-        let t108 = tau[1]
+                + (t1 * t74 + k[7] * (t0 * t75)
+                    + t46 * (t61 * t81 + t43 * t83 + t39 * t84)));
+        let t111 = k[21] * t75;
+        let t112 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t107 + k[19] * t78) + t6 * t70
-                    + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
-        let t118 = T::from_f64(1.0) / t117
+                + (t5 * (t111 + k[19] * t82) + t6 * t74
+                    + t51 * (t59 * t81 - t41 * t83 + t36 * t84))) - t85 * t98;
+        let t122 = T::from_f64(1.0) / t121
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t107 + k[23] * t78) + t3 * t70
-                        + t52 * (t38 * t79 - t56 * t77 + t34 * t80))) - t81 * t110
-                - t112 * t108);
-        let t119 = t106 * t108 - t112 * t118;
-        let t120 = t81 * t90 - t94 * t119 - t110 * t118;
-        let out_acc1 = t120;
-        let out_acc2 = t119;
-        let out_acc3 = t118;
+                    + (t2 * (t111 + k[23] * t82) + t3 * t74
+                        + t56 * (t42 * t83 - t60 * t81 + t38 * t84))) - t85 * t114
+                - t116 * t112);
+        let t123 = t110 * t112 - t116 * t122;
+        let t124 = t85 * t94 - t98 * t123 - t114 * t122;
+        let out_acc1 = t124;
+        let out_acc2 = t123;
+        let out_acc3 = t122;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t121 = t60 + k[0] * (t61 + t40 * t120);
-        let t122 = t60 + k[0] * (t65 + t46 * t119);
-        let t123 = t60 + k[0] * (t67 + t51 * t118);
+        let t125 = t64 + k[0] * (t65 + t44 * t124);
+        let t126 = t64 + k[0] * (t69 + t50 * t123);
+        let t127 = t64 + k[0] * (t71 + t55 * t122);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [k[26] + t8 + t33, t31, k[29] * t0 - t36],
-                xd: [t58, t54, t59],
+                x: [k[26] + t8 + t37, t35, k[30] * t0 - t40],
+                xd: [t62, t58, t63],
                 xdd: [
-                    t28 * (t57 * t121 + t55 * t122 + t115 * t123),
-                    t28 * (t39 * t121 + t97 * t122 + t38 * t123),
-                    t28 * (t35 * t121 + t32 * t122 + t34 * t123),
+                    t28 * (t61 * t125 + t59 * t126 + t119 * t127),
+                    t28 * (t43 * t125 + t101 * t126 + t42 * t127),
+                    t28 * (t39 * t125 + t36 * t126 + t38 * t127),
                 ],
             },
         ))
@@ -2075,173 +2100,177 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t13 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t10 * t13 + t4 * t14;
+        let t13 = t12 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
         let t17 = t9 - t7;
-        let t21 = t14 * t11 - t17 * t13;
-        let t25 = t15 * t15 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t16 = T::from_f64(0.5) / t12;
-        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
-        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
-        let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t22 = t16 * (t17 * t19 - t11 * t18);
-        let t23 = t15 * t20 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t18 = t15 * t11 - t17 * t14;
+        let t19 = t16 * t16 + t18 * t18 + t13;
+        let t20 = t17 * t17 + t10 * t10 + t15 * t15;
+        let t21 = t11 * t11 + t4 * t4 + t14 * t14;
+        let t22 = t4 * t20 + t10 * t21;
+        let t23 = t17 * t21 - t11 * t20;
+        let t24 = -t22;
+        let t25 = t18 * t24 - t16 * t23;
+        let t26 = t13 * (t19 * k[28] - (t22 * t22 + t23 * t23)) - t25 * t25;
         let out_fk_disc = t26;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t13 * t19;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = T::from_f64(0.5) / t12;
+        let t27 = t26.sqrt();
+        let t32 = t29 * t27;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t30 = t15 * t29;
-        let t33 = t20 - t30;
-        let t36 = t12 * t29;
-        let t40 = t0 * t33 - t1 * t36;
-        let t31 = t22 - t21 * t29;
-        let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t34 = t17 * t31 - t10 * t33;
-        let t35 = t12 - t32 - t34;
-        let t28 = t27 * (T::from_f64(1.0) / t26);
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t82 = t35 * t42;
-        let t83 = t28 * (t1 * k[7] + k[17] * t82);
-        let t37 = t11 * t36 + t13 * t33;
-        let t38 = t14 * t33 + t17 * t36;
-        let t39 = t21 + t37 - t38;
-        let t84 = t39 * t42;
-        let t85 = t28 * (k[17] * t84);
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
-        let t86 = t57 * t42;
-        let t87 = t28 * (t0 * k[7] + k[17] * t86);
-        let t88 = k[7] * t82;
-        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
-            + t0 * (k[7] * t86);
-        let out_pd1 = t89;
+        let t30 = t24 * t29;
+        let t31 = t23 * t29;
+        let t33 = (t16 * t30 + t18 * t31 + t32) * (T::from_f64(1.0) / t19);
+        let t34 = t16 * t33;
+        let t37 = t30 - t34;
+        let t40 = t12 * t33;
+        let t44 = t0 * t37 - t1 * t40;
+        let t35 = t31 - t18 * t33;
+        let t36 = t4 * (t34 - t30) - t11 * t35;
+        let t38 = t17 * t35 - t10 * t37;
+        let t39 = t12 - t36 - t38;
+        let t28 = t27 * (T::from_f64(1.0) / t26) * (t12 + t12);
+        let t45 = k[0] * t28;
+        let t46 = t44 * t45;
+        let t86 = t39 * t46;
+        let t87 = t28 * (t1 * k[7] + k[17] * t86);
+        let t41 = t11 * t40 + t14 * t37;
+        let t42 = t15 * t37 + t17 * t40;
+        let t43 = t18 + t41 - t42;
+        let t88 = t43 * t46;
+        let t89 = t28 * (k[17] * t88);
+        let t59 = t14 * t35 - t4 * t40;
+        let t60 = t10 * t40 + t15 * t35;
+        let t61 = t16 - t59 + t60;
+        let t90 = t61 * t46;
+        let t91 = t28 * (t0 * k[7] + k[17] * t90);
+        let t92 = k[7] * t86;
+        let t93 = k[9] + t44 * (k[0] * (t39 * t87 + t43 * t89 + t61 * t91)) + t1 * t92
+            + t0 * (k[7] * t90);
+        let out_pd1 = t93;
         if !(out_pd1 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
-            - T::from_f64(0.5) * (t33 - t17);
-        let t45 = t36 + t14;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t41;
-        let t95 = t32 * t47;
-        let t96 = t28 * (t6 * k[7] + k[17] * t95);
-        let t97 = -t37;
-        let t98 = t97 * t47;
-        let t99 = t28 * (t5 * k[19] + k[17] * t98);
-        let t100 = t55 * t47;
-        let t101 = t28 * (t5 * k[21] + k[17] * t100);
-        let t102 = k[7] * t95;
-        let t103 = k[19] * t98;
-        let t104 = k[18] * t100;
-        let t91 = k[19] * t84;
-        let t92 = k[18] * t86;
-        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
-            + t5 * (t91 - t92);
-        let t90 = T::from_f64(1.0) / t89;
-        let t94 = t93 * t90;
-        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
-            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
-        let out_pd2 = t105;
+        let t48 = T::from_f64(0.8660254037844386) * (t35 - t10)
+            - T::from_f64(0.5) * (t37 - t17);
+        let t49 = t40 + t15;
+        let t50 = t5 * t48 - t6 * t49;
+        let t51 = t50 * t45;
+        let t99 = t36 * t51;
+        let t100 = t28 * (t6 * k[7] + k[17] * t99);
+        let t101 = -t41;
+        let t102 = t101 * t51;
+        let t103 = t28 * (t5 * k[19] + k[17] * t102);
+        let t104 = t59 * t51;
+        let t105 = t28 * (t5 * k[21] + k[17] * t104);
+        let t106 = k[7] * t99;
+        let t107 = k[19] * t102;
+        let t108 = k[18] * t104;
+        let t95 = k[19] * t88;
+        let t96 = k[18] * t90;
+        let t97 = t50 * (k[0] * (t36 * t87 - t41 * t89 + t59 * t91)) + t6 * t92
+            + t5 * (t95 - t96);
+        let t94 = T::from_f64(1.0) / t93;
+        let t98 = t97 * t94;
+        let t109 = k[22] + t50 * (k[0] * (t36 * t100 + t101 * t103 + t59 * t105))
+            + t6 * t106 + t5 * (t107 - t108) - t97 * t98;
+        let out_pd2 = t109;
         if !(out_pd2 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t49 = T::from_f64(-0.5) * (t33 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t31);
-        let t50 = t36 + t13;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t41;
-        let t113 = t34 * t52;
-        let t114 = t38 * t52;
-        let t115 = -t56;
-        let t116 = t115 * t52;
-        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
-            - t2 * (t91 + t92);
-        let t110 = t109 * t90;
-        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
-            - t2 * (t103 + t104) - t93 * t110;
-        let t106 = T::from_f64(1.0) / t105;
-        let t112 = t106 * t111;
-        let t117 = k[22]
-            + t51
+        let t53 = T::from_f64(-0.5) * (t37 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t35);
+        let t54 = t40 + t14;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t45;
+        let t117 = t38 * t56;
+        let t118 = t42 * t56;
+        let t119 = -t60;
+        let t120 = t119 * t56;
+        let t113 = t55 * (k[0] * (t38 * t87 + t42 * t89 - t60 * t91)) + t3 * t92
+            - t2 * (t95 + t96);
+        let t114 = t113 * t94;
+        let t115 = t55 * (k[0] * (t38 * t100 + t42 * t103 - t60 * t105)) + t3 * t106
+            - t2 * (t107 + t108) - t97 * t114;
+        let t110 = T::from_f64(1.0) / t109;
+        let t116 = t110 * t115;
+        let t121 = k[22]
+            + t55
                 * (k[0]
-                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
-                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
-                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
-            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
-            - t111 * t112;
-        let out_pd3 = t117;
+                    * (t38 * (t28 * (t3 * k[7] + k[17] * t117))
+                        + t42 * (t28 * (t2 * k[23] + k[17] * t118))
+                        + t119 * (t28 * (t2 * k[21] + k[17] * t120))))
+            + t3 * (k[7] * t117) - t2 * (k[19] * t118 + k[18] * t120) - t113 * t114
+            - t115 * t116;
+        let out_pd3 = t121;
         if !(out_pd3 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t43 = thd[0] * t42;
-        let t48 = thd[1] * t47;
-        let t53 = thd[2] * t52;
-        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = thd[0]
-            * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
-                + thd[0] * (k[0] + t1 * t33 + t0 * t36));
-        let t62 = t60 + k[0] * t61;
-        let t63 = T::from_f64(0.8660254037844386) * t54;
-        let t64 = T::from_f64(0.5) * t58;
-        let t65 = thd[1]
-            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
-                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
-        let t66 = t60 + k[0] * t65;
-        let t67 = thd[2]
-            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
-                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
-        let t68 = t60 + k[0] * t67;
-        let t69 = t28 * (t35 * t62 + t32 * t66 + t34 * t68);
-        let t70 = k[7] * t69 - k[8];
-        let t71 = t28 * (t57 * t62 + t55 * t66 - t56 * t68);
-        let t72 = thd[0] * thd[0];
-        let t73 = thd[2] * thd[2];
-        let t74 = t3 * t73;
-        let t75 = thd[1] * thd[1];
-        let t76 = t6 * t75;
-        let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76)) - h_ext[0];
-        let t78 = t28 * (t39 * t62 - t37 * t66 + t38 * t68);
-        let t79 = k[17] * t78 - k[19] * (t74 - t76) - h_ext[1];
-        let t80 = k[20] - k[7] * (t2 * t73 + (t5 * t75 + t0 * t72)) + k[17] * t69
+        let t47 = thd[0] * t46;
+        let t52 = thd[1] * t51;
+        let t57 = thd[2] * t56;
+        let t58 = t43 * t47 - t41 * t52 + t42 * t57;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t39 * t47 + t36 * t52 + t38 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t63 + t0 * t62)
+                + thd[0] * (k[0] + t1 * t37 + t0 * t40));
+        let t66 = t64 + k[0] * t65;
+        let t67 = T::from_f64(0.8660254037844386) * t58;
+        let t68 = T::from_f64(0.5) * t62;
+        let t69 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t63 + t5 * (t67 - t68))
+                + thd[1] * (k[0] + t6 * t48 + t5 * t49));
+        let t70 = t64 + k[0] * t69;
+        let t71 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t63 - t2 * (t68 + t67))
+                + thd[2] * (k[0] + t3 * t53 + t2 * t54));
+        let t72 = t64 + k[0] * t71;
+        let t73 = t28 * (t39 * t66 + t36 * t70 + t38 * t72);
+        let t74 = k[7] * t73 - k[8];
+        let t75 = t28 * (t61 * t66 + t59 * t70 - t60 * t72);
+        let t76 = thd[0] * thd[0];
+        let t77 = thd[2] * thd[2];
+        let t78 = t3 * t77;
+        let t79 = thd[1] * thd[1];
+        let t80 = t6 * t79;
+        let t81 = k[7] * (t1 * t76) + (k[17] * t75 - k[18] * (t78 + t80)) - h_ext[0];
+        let t82 = t28 * (t43 * t66 - t41 * t70 + t42 * t72);
+        let t83 = k[17] * t82 - k[19] * (t78 - t80) - h_ext[1];
+        let t84 = k[20] - k[7] * (t2 * t77 + (t5 * t79 + t0 * t76)) + k[17] * t73
             - h_ext[2];
-        let t81 = tau[0]
+        let t85 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t70 + k[7] * (t0 * t71)
-                    + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
-        let t107 = k[21] * t71;
-        let t108 = tau[1]
+                + (t1 * t74 + k[7] * (t0 * t75)
+                    + t46 * (t61 * t81 + t43 * t83 + t39 * t84)));
+        let t111 = k[21] * t75;
+        let t112 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t107 + k[19] * t78) + t6 * t70
-                    + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
-        let t118 = T::from_f64(1.0) / t117
+                + (t5 * (t111 + k[19] * t82) + t6 * t74
+                    + t51 * (t59 * t81 - t41 * t83 + t36 * t84))) - t85 * t98;
+        let t122 = T::from_f64(1.0) / t121
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t107 + k[23] * t78) + t3 * t70
-                        + t52 * (t38 * t79 - t56 * t77 + t34 * t80))) - t81 * t110
-                - t112 * t108);
-        let t119 = t106 * t108 - t112 * t118;
-        let t120 = t81 * t90 - t94 * t119 - t110 * t118;
-        let out_acc1 = t120;
-        let out_acc2 = t119;
-        let out_acc3 = t118;
+                    + (t2 * (t111 + k[23] * t82) + t3 * t74
+                        + t56 * (t42 * t83 - t60 * t81 + t38 * t84))) - t85 * t114
+                - t116 * t112);
+        let t123 = t110 * t112 - t116 * t122;
+        let t124 = t85 * t94 - t98 * t123 - t114 * t122;
+        let out_acc1 = t124;
+        let out_acc2 = t123;
+        let out_acc3 = t122;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2281,188 +2310,192 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t6 * k[14];
         let t11 = t9 - t3 * k[16];
         let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t13 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t15 = t10 * t13 + t4 * t14;
+        let t13 = t12 * t12;
+        let t14 = k[0] * (t0 - t2);
+        let t15 = k[0] * (t0 - t5);
+        let t16 = t10 * t14 + t4 * t15;
         let t17 = t9 - t7;
-        let t21 = t14 * t11 - t17 * t13;
-        let t25 = t15 * t15 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t16 = T::from_f64(0.5) / t12;
-        let t18 = t17 * t17 + t10 * t10 + t14 * t14;
-        let t19 = t11 * t11 + t4 * t4 + t13 * t13;
-        let t20 = t16 * -(t4 * t18 + t10 * t19);
-        let t22 = t16 * (t17 * t19 - t11 * t18);
-        let t23 = t15 * t20 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t20 * t20 + t22 * t22 - k[24]);
+        let t18 = t15 * t11 - t17 * t14;
+        let t19 = t16 * t16 + t18 * t18 + t13;
+        let t20 = t17 * t17 + t10 * t10 + t15 * t15;
+        let t21 = t11 * t11 + t4 * t4 + t14 * t14;
+        let t22 = t4 * t20 + t10 * t21;
+        let t23 = t17 * t21 - t11 * t20;
+        let t24 = -t22;
+        let t25 = t18 * t24 - t16 * t23;
+        let t26 = t13 * (t19 * k[28] - (t22 * t22 + t23 * t23)) - t25 * t25;
         let out_fk_disc = t26;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t13 * t19;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t29 = T::from_f64(0.5) / t12;
+        let t27 = t26.sqrt();
+        let t32 = t29 * t27;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t29 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t30 = t15 * t29;
-        let t33 = t20 - t30;
-        let t36 = t12 * t29;
-        let t40 = t0 * t33 - t1 * t36;
-        let t31 = t22 - t21 * t29;
-        let t32 = t4 * (t30 - t20) - t11 * t31;
-        let t34 = t17 * t31 - t10 * t33;
-        let t35 = t12 - t32 - t34;
-        let t28 = t27 * (T::from_f64(1.0) / t26);
-        let t41 = k[0] * t28;
-        let t42 = t40 * t41;
-        let t82 = t35 * t42;
-        let t83 = t28 * (t1 * k[7] + k[17] * t82);
-        let t37 = t11 * t36 + t13 * t33;
-        let t38 = t14 * t33 + t17 * t36;
-        let t39 = t21 + t37 - t38;
-        let t84 = t39 * t42;
-        let t85 = t28 * (k[17] * t84);
-        let t55 = t13 * t31 - t4 * t36;
-        let t56 = t10 * t36 + t14 * t31;
-        let t57 = t15 - t55 + t56;
-        let t86 = t57 * t42;
-        let t87 = t28 * (t0 * k[7] + k[17] * t86);
-        let t88 = k[7] * t82;
-        let t89 = k[9] + t40 * (k[0] * (t35 * t83 + t39 * t85 + t57 * t87)) + t1 * t88
-            + t0 * (k[7] * t86);
-        let out_pd1 = t89;
+        let t30 = t24 * t29;
+        let t31 = t23 * t29;
+        let t33 = (t16 * t30 + t18 * t31 + t32) * (T::from_f64(1.0) / t19);
+        let t34 = t16 * t33;
+        let t37 = t30 - t34;
+        let t40 = t12 * t33;
+        let t44 = t0 * t37 - t1 * t40;
+        let t35 = t31 - t18 * t33;
+        let t36 = t4 * (t34 - t30) - t11 * t35;
+        let t38 = t17 * t35 - t10 * t37;
+        let t39 = t12 - t36 - t38;
+        let t28 = t27 * (T::from_f64(1.0) / t26) * (t12 + t12);
+        let t45 = k[0] * t28;
+        let t46 = t44 * t45;
+        let t86 = t39 * t46;
+        let t87 = t28 * (t1 * k[7] + k[17] * t86);
+        let t41 = t11 * t40 + t14 * t37;
+        let t42 = t15 * t37 + t17 * t40;
+        let t43 = t18 + t41 - t42;
+        let t88 = t43 * t46;
+        let t89 = t28 * (k[17] * t88);
+        let t59 = t14 * t35 - t4 * t40;
+        let t60 = t10 * t40 + t15 * t35;
+        let t61 = t16 - t59 + t60;
+        let t90 = t61 * t46;
+        let t91 = t28 * (t0 * k[7] + k[17] * t90);
+        let t92 = k[7] * t86;
+        let t93 = k[9] + t44 * (k[0] * (t39 * t87 + t43 * t89 + t61 * t91)) + t1 * t92
+            + t0 * (k[7] * t90);
+        let out_pd1 = t93;
         if !(out_pd1 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(0.8660254037844386) * (t31 - t10)
-            - T::from_f64(0.5) * (t33 - t17);
-        let t45 = t36 + t14;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t41;
-        let t95 = t32 * t47;
-        let t96 = t28 * (t6 * k[7] + k[17] * t95);
-        let t97 = -t37;
-        let t98 = t97 * t47;
-        let t99 = t28 * (t5 * k[19] + k[17] * t98);
-        let t100 = t55 * t47;
-        let t101 = t28 * (t5 * k[21] + k[17] * t100);
-        let t102 = k[7] * t95;
-        let t103 = k[19] * t98;
-        let t104 = k[18] * t100;
-        let t91 = k[19] * t84;
-        let t92 = k[18] * t86;
-        let t93 = t46 * (k[0] * (t32 * t83 - t37 * t85 + t55 * t87)) + t6 * t88
-            + t5 * (t91 - t92);
-        let t90 = T::from_f64(1.0) / t89;
-        let t94 = t93 * t90;
-        let t105 = k[22] + t46 * (k[0] * (t32 * t96 + t97 * t99 + t55 * t101))
-            + t6 * t102 + t5 * (t103 - t104) - t93 * t94;
-        let out_pd2 = t105;
+        let t48 = T::from_f64(0.8660254037844386) * (t35 - t10)
+            - T::from_f64(0.5) * (t37 - t17);
+        let t49 = t40 + t15;
+        let t50 = t5 * t48 - t6 * t49;
+        let t51 = t50 * t45;
+        let t99 = t36 * t51;
+        let t100 = t28 * (t6 * k[7] + k[17] * t99);
+        let t101 = -t41;
+        let t102 = t101 * t51;
+        let t103 = t28 * (t5 * k[19] + k[17] * t102);
+        let t104 = t59 * t51;
+        let t105 = t28 * (t5 * k[21] + k[17] * t104);
+        let t106 = k[7] * t99;
+        let t107 = k[19] * t102;
+        let t108 = k[18] * t104;
+        let t95 = k[19] * t88;
+        let t96 = k[18] * t90;
+        let t97 = t50 * (k[0] * (t36 * t87 - t41 * t89 + t59 * t91)) + t6 * t92
+            + t5 * (t95 - t96);
+        let t94 = T::from_f64(1.0) / t93;
+        let t98 = t97 * t94;
+        let t109 = k[22] + t50 * (k[0] * (t36 * t100 + t101 * t103 + t59 * t105))
+            + t6 * t106 + t5 * (t107 - t108) - t97 * t98;
+        let out_pd2 = t109;
         if !(out_pd2 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t49 = T::from_f64(-0.5) * (t33 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t31);
-        let t50 = t36 + t13;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t41;
-        let t113 = t34 * t52;
-        let t114 = t38 * t52;
-        let t115 = -t56;
-        let t116 = t115 * t52;
-        let t109 = t51 * (k[0] * (t34 * t83 + t38 * t85 - t56 * t87)) + t3 * t88
-            - t2 * (t91 + t92);
-        let t110 = t109 * t90;
-        let t111 = t51 * (k[0] * (t34 * t96 + t38 * t99 - t56 * t101)) + t3 * t102
-            - t2 * (t103 + t104) - t93 * t110;
-        let t106 = T::from_f64(1.0) / t105;
-        let t112 = t106 * t111;
-        let t117 = k[22]
-            + t51
+        let t53 = T::from_f64(-0.5) * (t37 - t11)
+            - T::from_f64(0.8660254037844386) * (t4 + t35);
+        let t54 = t40 + t14;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t45;
+        let t117 = t38 * t56;
+        let t118 = t42 * t56;
+        let t119 = -t60;
+        let t120 = t119 * t56;
+        let t113 = t55 * (k[0] * (t38 * t87 + t42 * t89 - t60 * t91)) + t3 * t92
+            - t2 * (t95 + t96);
+        let t114 = t113 * t94;
+        let t115 = t55 * (k[0] * (t38 * t100 + t42 * t103 - t60 * t105)) + t3 * t106
+            - t2 * (t107 + t108) - t97 * t114;
+        let t110 = T::from_f64(1.0) / t109;
+        let t116 = t110 * t115;
+        let t121 = k[22]
+            + t55
                 * (k[0]
-                    * (t34 * (t28 * (t3 * k[7] + k[17] * t113))
-                        + t38 * (t28 * (t2 * k[23] + k[17] * t114))
-                        + t115 * (t28 * (t2 * k[21] + k[17] * t116))))
-            + t3 * (k[7] * t113) - t2 * (k[19] * t114 + k[18] * t116) - t109 * t110
-            - t111 * t112;
-        let out_pd3 = t117;
+                    * (t38 * (t28 * (t3 * k[7] + k[17] * t117))
+                        + t42 * (t28 * (t2 * k[23] + k[17] * t118))
+                        + t119 * (t28 * (t2 * k[21] + k[17] * t120))))
+            + t3 * (k[7] * t117) - t2 * (k[19] * t118 + k[18] * t120) - t113 * t114
+            - t115 * t116;
+        let out_pd3 = t121;
         if !(out_pd3 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t43 = thd[0] * t42;
-        let t48 = thd[1] * t47;
-        let t53 = thd[2] * t52;
-        let t54 = t39 * t43 - t37 * t48 + t38 * t53;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t35 * t43 + t32 * t48 + t34 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = thd[0]
-            * (T::from_f64(2.0) * (t1 * t59 + t0 * t58)
-                + thd[0] * (k[0] + t1 * t33 + t0 * t36));
-        let t62 = t60 + k[0] * t61;
-        let t63 = T::from_f64(0.8660254037844386) * t54;
-        let t64 = T::from_f64(0.5) * t58;
-        let t65 = thd[1]
-            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
-                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
-        let t66 = t60 + k[0] * t65;
-        let t67 = thd[2]
-            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
-                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
-        let t68 = t60 + k[0] * t67;
-        let t69 = t28 * (t35 * t62 + t32 * t66 + t34 * t68);
-        let t70 = k[7] * t69 - k[8];
-        let t71 = t28 * (t57 * t62 + t55 * t66 - t56 * t68);
-        let t72 = thd[0] * thd[0];
-        let t73 = thd[2] * thd[2];
-        let t74 = t3 * t73;
-        let t75 = thd[1] * thd[1];
-        let t76 = t6 * t75;
-        let t77 = k[7] * (t1 * t72) + (k[17] * t71 - k[18] * (t74 + t76)) - h_ext[0];
-        let t78 = t28 * (t39 * t62 - t37 * t66 + t38 * t68);
-        let t79 = k[17] * t78 - k[19] * (t74 - t76) - h_ext[1];
-        let t80 = k[20] - k[7] * (t2 * t73 + (t5 * t75 + t0 * t72)) + k[17] * t69
+        let t47 = thd[0] * t46;
+        let t52 = thd[1] * t51;
+        let t57 = thd[2] * t56;
+        let t58 = t43 * t47 - t41 * t52 + t42 * t57;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t39 * t47 + t36 * t52 + t38 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t63 + t0 * t62)
+                + thd[0] * (k[0] + t1 * t37 + t0 * t40));
+        let t66 = t64 + k[0] * t65;
+        let t67 = T::from_f64(0.8660254037844386) * t58;
+        let t68 = T::from_f64(0.5) * t62;
+        let t69 = thd[1]
+            * (T::from_f64(2.0) * (t6 * t63 + t5 * (t67 - t68))
+                + thd[1] * (k[0] + t6 * t48 + t5 * t49));
+        let t70 = t64 + k[0] * t69;
+        let t71 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t63 - t2 * (t68 + t67))
+                + thd[2] * (k[0] + t3 * t53 + t2 * t54));
+        let t72 = t64 + k[0] * t71;
+        let t73 = t28 * (t39 * t66 + t36 * t70 + t38 * t72);
+        let t74 = k[7] * t73 - k[8];
+        let t75 = t28 * (t61 * t66 + t59 * t70 - t60 * t72);
+        let t76 = thd[0] * thd[0];
+        let t77 = thd[2] * thd[2];
+        let t78 = t3 * t77;
+        let t79 = thd[1] * thd[1];
+        let t80 = t6 * t79;
+        let t81 = k[7] * (t1 * t76) + (k[17] * t75 - k[18] * (t78 + t80)) - h_ext[0];
+        let t82 = t28 * (t43 * t66 - t41 * t70 + t42 * t72);
+        let t83 = k[17] * t82 - k[19] * (t78 - t80) - h_ext[1];
+        let t84 = k[20] - k[7] * (t2 * t77 + (t5 * t79 + t0 * t76)) + k[17] * t73
             - h_ext[2];
-        let t81 = tau[0]
+        let t85 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t70 + k[7] * (t0 * t71)
-                    + t42 * (t57 * t77 + t39 * t79 + t35 * t80)));
-        let t107 = k[21] * t71;
-        let t108 = tau[1]
+                + (t1 * t74 + k[7] * (t0 * t75)
+                    + t46 * (t61 * t81 + t43 * t83 + t39 * t84)));
+        let t111 = k[21] * t75;
+        let t112 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t107 + k[19] * t78) + t6 * t70
-                    + t47 * (t55 * t77 - t37 * t79 + t32 * t80))) - t81 * t94;
-        let t118 = T::from_f64(1.0) / t117
+                + (t5 * (t111 + k[19] * t82) + t6 * t74
+                    + t51 * (t59 * t81 - t41 * t83 + t36 * t84))) - t85 * t98;
+        let t122 = T::from_f64(1.0) / t121
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t107 + k[23] * t78) + t3 * t70
-                        + t52 * (t38 * t79 - t56 * t77 + t34 * t80))) - t81 * t110
-                - t112 * t108);
-        let t119 = t106 * t108 - t112 * t118;
-        let t120 = t81 * t90 - t94 * t119 - t110 * t118;
-        let out_acc1 = t120;
-        let out_acc2 = t119;
-        let out_acc3 = t118;
+                    + (t2 * (t111 + k[23] * t82) + t3 * t74
+                        + t56 * (t42 * t83 - t60 * t81 + t38 * t84))) - t85 * t114
+                - t116 * t112);
+        let t123 = t110 * t112 - t116 * t122;
+        let t124 = t85 * t94 - t98 * t123 - t114 * t122;
+        let out_acc1 = t124;
+        let out_acc2 = t123;
+        let out_acc3 = t122;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t121 = t60 + k[0] * (t61 + t40 * t120);
-        let t122 = t60 + k[0] * (t65 + t46 * t119);
-        let t123 = t60 + k[0] * (t67 + t51 * t118);
+        let t125 = t64 + k[0] * (t65 + t44 * t124);
+        let t126 = t64 + k[0] * (t69 + t50 * t123);
+        let t127 = t64 + k[0] * (t71 + t55 * t122);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [k[26] + t8 + t33, t31, k[29] * t0 - t36],
-                xd: [t58, t54, t59],
+                x: [k[26] + t8 + t37, t35, k[30] * t0 - t40],
+                xd: [t62, t58, t63],
                 xdd: [
-                    t28 * (t57 * t121 + t55 * t122 + t115 * t123),
-                    t28 * (t39 * t121 + t97 * t122 + t38 * t123),
-                    t28 * (t35 * t121 + t32 * t122 + t34 * t123),
+                    t28 * (t61 * t125 + t59 * t126 + t119 * t127),
+                    t28 * (t43 * t125 + t101 * t126 + t42 * t127),
+                    t28 * (t39 * t125 + t36 * t126 + t38 * t127),
                 ],
             },
         ))
@@ -2482,112 +2515,116 @@ impl<T: Real> Full<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let (t5, t6) = th[1].sin_cos_poly();
+        let (t6, t7) = th[1].sin_cos_poly();
         let t4 = k[12] + t3 * k[14];
-        let t7 = t6 * k[16];
-        let t8 = k[27] - k[0] * t1;
-        let t9 = k[12] + t6 * k[14];
-        let t10 = t8 - t3 * k[16];
-        let t11 = t4 * (t7 - t8) - t9 * t10;
-        let t23 = t11 * t11;
-        let t16 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t19 = t9 * t16 + t4 * t14;
-        let t13 = t8 - t7;
-        let t20 = t14 * t10 - t13 * t16;
-        let t24 = t19 * t19 + t20 * t20 + t23;
-        let out_gram_z = t23 * t24;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t12 = T::from_f64(0.5) / t11;
-        let t15 = t13 * t13 + t9 * t9 + t14 * t14;
-        let t17 = t10 * t10 + t4 * t4 + t16 * t16;
-        let t18 = t12 * -(t4 * t15 + t9 * t17);
-        let t21 = t12 * (t13 * t17 - t10 * t15);
-        let t22 = t19 * t18 + t20 * t21;
-        let t25 = t22 * t22 - t24 * (t18 * t18 + t21 * t21 - k[24]);
-        let out_fk_disc = t25;
+        let t8 = t7 * k[16];
+        let t5 = k[27] - k[0] * t1;
+        let t10 = k[12] + t7 * k[14];
+        let t13 = t5 - t3 * k[16];
+        let t18 = t4 * (t8 - t5) - t10 * t13;
+        let t25 = t18 * t18;
+        let t14 = k[0] * (t0 - t2);
+        let t11 = k[0] * (t0 - t6);
+        let t21 = t10 * t14 + t4 * t11;
+        let t9 = t5 - t8;
+        let t22 = t11 * t13 - t9 * t14;
+        let t26 = t21 * t21 + t22 * t22 + t25;
+        let t12 = t9 * t9 + t10 * t10 + t11 * t11;
+        let t15 = t13 * t13 + t4 * t4 + t14 * t14;
+        let t16 = t4 * t12 + t10 * t15;
+        let t23 = t9 * t15 - t13 * t12;
+        let t17 = -t16;
+        let t27 = t22 * t17 - t21 * t23;
+        let t28 = t25 * (t26 * k[28] - (t16 * t16 + t23 * t23)) - t27 * t27;
+        let out_fk_disc = t28;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t26 = t11.sign() * t25.sqrt();
-        let out_det_phi_x = -t26;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t19 = T::from_f64(0.5) / t18;
+        let t29 = t28.sqrt();
+        let t30 = t19 * t29;
+        let out_det_phi_x = -t30;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
-        let t28 = t19 * t27;
-        let t29 = t18 - t28;
-        let t30 = t11 * t27;
-        let t31 = t0 * t29 - t1 * t30;
-        let t32 = t21 - t20 * t27;
-        let t33 = t4 * (t28 - t18) - t10 * t32;
-        let t34 = t13 * t32 - t9 * t29;
-        let t35 = t11 - t33 - t34;
-        let t36 = t26 * (T::from_f64(1.0) / t25);
-        let t37 = k[0] * t36;
-        let t38 = t31 * t37;
-        let t39 = t35 * t38;
-        let t40 = t36 * (t1 * k[7] + k[17] * t39);
-        let t41 = t10 * t30 + t16 * t29;
-        let t42 = t14 * t29 + t13 * t30;
-        let t43 = t20 + t41 - t42;
-        let t44 = t43 * t38;
-        let t45 = t36 * (k[17] * t44);
-        let t46 = t16 * t32 - t4 * t30;
-        let t47 = t9 * t30 + t14 * t32;
-        let t48 = t19 - t46 + t47;
-        let t49 = t48 * t38;
-        let t50 = t36 * (t0 * k[7] + k[17] * t49);
-        let t51 = k[7] * t39;
-        let t52 = t5
-            * (T::from_f64(0.8660254037844386) * (t32 - t9)
-                - T::from_f64(0.5) * (t29 - t13)) - t6 * (t30 + t14);
-        let t53 = k[19] * t44;
-        let t54 = k[18] * t49;
-        let t55 = t52 * (k[0] * (t33 * t40 - t41 * t45 + t46 * t50)) + t6 * t51
-            + t5 * (t53 - t54);
-        let t56 = t2
-            * (T::from_f64(-0.5) * (t29 - t10)
-                - T::from_f64(0.8660254037844386) * (t4 + t32)) - t3 * (t30 + t16);
-        let t57 = t56 * (k[0] * (t34 * t40 + t42 * t45 - t47 * t50)) + t3 * t51
-            - t2 * (t53 + t54);
-        let t58 = t52 * t37;
-        let t59 = t33 * t58;
-        let t60 = t36 * (t6 * k[7] + k[17] * t59);
-        let t61 = -t41;
-        let t62 = t61 * t58;
-        let t63 = t36 * (t5 * k[19] + k[17] * t62);
-        let t64 = t46 * t58;
-        let t65 = t36 * (t5 * k[21] + k[17] * t64);
-        let t66 = k[7] * t59;
-        let t67 = k[19] * t62;
-        let t68 = k[18] * t64;
-        let t69 = t56 * (k[0] * (t34 * t60 + t42 * t63 - t47 * t65)) + t3 * t66
-            - t2 * (t67 + t68);
-        let t70 = t56 * t37;
-        let t71 = t34 * t70;
-        let t72 = t42 * t70;
-        let t73 = -t47;
-        let t74 = t73 * t70;
-        let out_a11 = k[9] + t31 * (k[0] * (t35 * t40 + t43 * t45 + t48 * t50))
-            + t1 * t51 + t0 * (k[7] * t49);
-        let out_a12 = t55;
-        let out_a13 = t57;
-        let out_a21 = t55;
-        let out_a22 = k[22] + t52 * (k[0] * (t33 * t60 + t61 * t63 + t46 * t65))
-            + t6 * t66 + t5 * (t67 - t68);
-        let out_a23 = t69;
-        let out_a31 = t57;
-        let out_a32 = t69;
+        let t20 = t17 * t19;
+        let t24 = t23 * t19;
+        let t31 = (t21 * t20 + t22 * t24 + t30) * (T::from_f64(1.0) / t26);
+        let t32 = t21 * t31;
+        let t33 = t20 - t32;
+        let t34 = t18 * t31;
+        let t35 = t0 * t33 - t1 * t34;
+        let t36 = t24 - t22 * t31;
+        let t37 = t4 * (t32 - t20) - t13 * t36;
+        let t38 = t9 * t36 - t10 * t33;
+        let t39 = t18 - t37 - t38;
+        let t40 = t29 * (T::from_f64(1.0) / t28) * (t18 + t18);
+        let t41 = k[0] * t40;
+        let t42 = t35 * t41;
+        let t43 = t39 * t42;
+        let t44 = t40 * (t1 * k[7] + k[17] * t43);
+        let t45 = t13 * t34 + t14 * t33;
+        let t46 = t11 * t33 + t9 * t34;
+        let t47 = t22 + t45 - t46;
+        let t48 = t47 * t42;
+        let t49 = t40 * (k[17] * t48);
+        let t50 = t14 * t36 - t4 * t34;
+        let t51 = t10 * t34 + t11 * t36;
+        let t52 = t21 - t50 + t51;
+        let t53 = t52 * t42;
+        let t54 = t40 * (t0 * k[7] + k[17] * t53);
+        let t55 = k[7] * t43;
+        let t56 = t6
+            * (T::from_f64(0.8660254037844386) * (t36 - t10)
+                - T::from_f64(0.5) * (t33 - t9)) - t7 * (t34 + t11);
+        let t57 = k[19] * t48;
+        let t58 = k[18] * t53;
+        let t59 = t56 * (k[0] * (t37 * t44 - t45 * t49 + t50 * t54)) + t7 * t55
+            + t6 * (t57 - t58);
+        let t60 = t2
+            * (T::from_f64(-0.5) * (t33 - t13)
+                - T::from_f64(0.8660254037844386) * (t4 + t36)) - t3 * (t34 + t14);
+        let t61 = t60 * (k[0] * (t38 * t44 + t46 * t49 - t51 * t54)) + t3 * t55
+            - t2 * (t57 + t58);
+        let t62 = t56 * t41;
+        let t63 = t37 * t62;
+        let t64 = t40 * (t7 * k[7] + k[17] * t63);
+        let t65 = -t45;
+        let t66 = t65 * t62;
+        let t67 = t40 * (t6 * k[19] + k[17] * t66);
+        let t68 = t50 * t62;
+        let t69 = t40 * (t6 * k[21] + k[17] * t68);
+        let t70 = k[7] * t63;
+        let t71 = k[19] * t66;
+        let t72 = k[18] * t68;
+        let t73 = t60 * (k[0] * (t38 * t64 + t46 * t67 - t51 * t69)) + t3 * t70
+            - t2 * (t71 + t72);
+        let t74 = t60 * t41;
+        let t75 = t38 * t74;
+        let t76 = t46 * t74;
+        let t77 = -t51;
+        let t78 = t77 * t74;
+        let out_a11 = k[9] + t35 * (k[0] * (t39 * t44 + t47 * t49 + t52 * t54))
+            + t1 * t55 + t0 * (k[7] * t53);
+        let out_a12 = t59;
+        let out_a13 = t61;
+        let out_a21 = t59;
+        let out_a22 = k[22] + t56 * (k[0] * (t37 * t64 + t65 * t67 + t50 * t69))
+            + t7 * t70 + t6 * (t71 - t72);
+        let out_a23 = t73;
+        let out_a31 = t61;
+        let out_a32 = t73;
         let out_a33 = k[22]
-            + t56
+            + t60
                 * (k[0]
-                    * (t34 * (t36 * (t3 * k[7] + k[17] * t71))
-                        + t42 * (t36 * (t2 * k[23] + k[17] * t72))
-                        + t73 * (t36 * (t2 * k[21] + k[17] * t74)))) + t3 * (k[7] * t71)
-            - t2 * (k[19] * t72 + k[18] * t74);
+                    * (t38 * (t40 * (t3 * k[7] + k[17] * t75))
+                        + t46 * (t40 * (t2 * k[23] + k[17] * t76))
+                        + t77 * (t40 * (t2 * k[21] + k[17] * t78)))) + t3 * (k[7] * t75)
+            - t2 * (k[19] * t76 + k[18] * t78);
         if !(out_a11.is_finite() && out_a12.is_finite() && out_a13.is_finite()
             && out_a21.is_finite() && out_a22.is_finite() && out_a23.is_finite()
             && out_a31.is_finite() && out_a32.is_finite() && out_a33.is_finite())
@@ -2630,7 +2667,7 @@ impl<T: Real> Full<T> {
         let t17 = k[12] + t4 * k[14];
         let t10 = t7 - t9 * k[16];
         let t18 = t16 * (t11 - t7) - t17 * t10;
-        let t26 = t18 * t18;
+        let t28 = t18 * t18;
         let t2 = k[0] * t0;
         let t13 = k[0] * t8;
         let t14 = t2 - t13;
@@ -2639,104 +2676,108 @@ impl<T: Real> Full<T> {
         let t19 = t17 * t14 + t16 * t6;
         let t12 = t7 - t11;
         let t15 = t6 * t10 - t12 * t14;
-        let t27 = t19 * t19 + t15 * t15 + t26;
-        let out_gram_z = t26 * t27;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t20 = T::from_f64(0.5) / t18;
-        let t21 = t12 * t12 + t17 * t17 + t6 * t6;
-        let t22 = t10 * t10 + t16 * t16 + t14 * t14;
-        let t23 = t20 * -(t16 * t21 + t17 * t22);
-        let t24 = t20 * (t12 * t22 - t10 * t21);
-        let t25 = t19 * t23 + t15 * t24;
-        let t28 = t25 * t25 - t27 * (t23 * t23 + t24 * t24 - k[24]);
-        let out_fk_disc = t28;
+        let t29 = t19 * t19 + t15 * t15 + t28;
+        let t20 = t12 * t12 + t17 * t17 + t6 * t6;
+        let t21 = t10 * t10 + t16 * t16 + t14 * t14;
+        let t22 = t16 * t20 + t17 * t21;
+        let t26 = t12 * t21 - t10 * t20;
+        let t23 = -t22;
+        let t30 = t15 * t23 - t19 * t26;
+        let t31 = t28 * (t29 * k[28] - (t22 * t22 + t26 * t26)) - t30 * t30;
+        let out_fk_disc = t31;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t29 = t18.sign() * t28.sqrt();
-        let out_det_phi_x = -t29;
+        let out_gram_z = t28 * t29;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t24 = T::from_f64(0.5) / t18;
+        let t32 = t31.sqrt();
+        let t33 = t24 * t32;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t25 + t29) * (T::from_f64(1.0) / t27);
-        let t31 = t18 * t30;
-        let t32 = t19 * t30;
-        let t33 = t23 - t32;
-        let t34 = t10 * t31 + t14 * t33;
-        let t35 = t6 * t33 + t12 * t31;
-        let t36 = k[0] * (t29 * (T::from_f64(1.0) / t28));
-        let t37 = thd[0] * ((t0 * t33 - t1 * t31) * t36);
-        let t38 = t24 - t15 * t30;
-        let t39 = thd[1]
+        let t25 = t23 * t24;
+        let t27 = t26 * t24;
+        let t34 = (t19 * t25 + t15 * t27 + t33) * (T::from_f64(1.0) / t29);
+        let t35 = t18 * t34;
+        let t36 = t19 * t34;
+        let t37 = t25 - t36;
+        let t38 = t10 * t35 + t14 * t37;
+        let t39 = t6 * t37 + t12 * t35;
+        let t40 = k[0] * (t32 * (T::from_f64(1.0) / t31) * (t18 + t18));
+        let t41 = thd[0] * ((t0 * t37 - t1 * t35) * t40);
+        let t42 = t27 - t15 * t34;
+        let t43 = thd[1]
             * ((t3
-                * (T::from_f64(0.8660254037844386) * (t38 - t17)
-                    - T::from_f64(0.5) * (t33 - t12)) - t4 * (t31 + t6)) * t36);
-        let t40 = thd[2]
+                * (T::from_f64(0.8660254037844386) * (t42 - t17)
+                    - T::from_f64(0.5) * (t37 - t12)) - t4 * (t35 + t6)) * t40);
+        let t44 = thd[2]
             * ((t8
-                * (T::from_f64(-0.5) * (t33 - t10)
-                    - T::from_f64(0.8660254037844386) * (t16 + t38)) - t9 * (t31 + t14))
-                * t36);
-        let t41 = (t15 + t34 - t35) * t37 - t34 * t39 + t35 * t40;
-        let t42 = t14 * t38 - t16 * t31;
-        let t43 = t17 * t31 + t6 * t38;
-        let t44 = (t19 - t42 + t43) * t37 + t42 * t39 - t43 * t40;
-        let t45 = t16 * (t32 - t23) - t10 * t38;
-        let t46 = t12 * t38 - t17 * t33;
-        let t47 = (t18 - t45 - t46) * t37 + t45 * t39 + t46 * t40;
-        let t48 = k[0] * (thd[0] * t0);
-        let t49 = t48 + t44;
-        let t50 = k[44] * t49 - t48;
-        let t51 = k[44] * t41;
-        let t52 = k[0] * (thd[0] * t1);
-        let t53 = t52 + t47;
-        let t54 = k[44] * t53 - t52;
-        let t55 = k[46] * t49;
-        let t56 = k[46] * t41;
-        let t57 = k[46] * t53;
-        let t58 = thd[1] * t3;
-        let t59 = t58 * k[16];
-        let t60 = t44 - t59;
-        let t61 = t59 + k[44] * t60;
-        let t62 = t58 * k[14];
-        let t63 = t62 + t41;
-        let t64 = k[44] * t63 - t62;
-        let t65 = k[0] * (thd[1] * t4);
-        let t66 = t65 + t47;
-        let t67 = k[44] * t66 - t65;
-        let t68 = k[46] * t60;
-        let t69 = k[46] * t63;
-        let t70 = k[46] * t66;
-        let t71 = thd[2] * t8;
-        let t72 = t71 * k[16];
-        let t73 = t44 - t72;
-        let t74 = t72 + k[44] * t73;
-        let t75 = t71 * k[14];
-        let t76 = t41 - t75;
-        let t77 = t75 + k[44] * t76;
-        let t78 = k[0] * (thd[2] * t9);
-        let t79 = t78 + t47;
-        let t80 = k[44] * t79 - t78;
-        let t81 = k[46] * t73;
-        let t82 = k[46] * t76;
-        let t83 = k[46] * t79;
-        let t84 = t2 + t31;
-        let t85 = -t84;
-        let out_kinetic = thd[2] * (thd[2] * k[40])
-            + (thd[1] * (thd[1] * k[40])
-                + (thd[0] * (thd[0] * k[40])
-                    + k[42] * (t41 * t41 + t44 * t44 + t47 * t47)))
-            + k[43] * (t50 * t50 + t51 * t51 + t54 * t54)
-            + k[45] * (t55 * t55 + t56 * t56 + t57 * t57)
-            + k[43] * (t61 * t61 + t64 * t64 + t67 * t67)
-            + k[45] * (t68 * t68 + t69 * t69 + t70 * t70)
-            + k[43] * (t74 * t74 + t77 * t77 + t80 * t80)
-            + k[45] * (t81 * t81 + t82 * t82 + t83 * t83);
-        let out_potential = k[38]
-            * (k[41] * t85 - k[39] * t0 + k[37] * (k[44] * (t2 - t84) - t2) - k[39] * t3
-                + k[37] * (k[44] * (t5 + t85) - t5) - k[39] * t8
-                + k[37] * (k[44] * (t13 + t85) - t13));
+                * (T::from_f64(-0.5) * (t37 - t10)
+                    - T::from_f64(0.8660254037844386) * (t16 + t42)) - t9 * (t35 + t14))
+                * t40);
+        let t45 = (t15 + t38 - t39) * t41 - t38 * t43 + t39 * t44;
+        let t46 = t14 * t42 - t16 * t35;
+        let t47 = t17 * t35 + t6 * t42;
+        let t48 = (t19 - t46 + t47) * t41 + t46 * t43 - t47 * t44;
+        let t49 = t16 * (t36 - t25) - t10 * t42;
+        let t50 = t12 * t42 - t17 * t37;
+        let t51 = (t18 - t49 - t50) * t41 + t49 * t43 + t50 * t44;
+        let t52 = k[0] * (thd[0] * t0);
+        let t53 = t52 + t48;
+        let t54 = k[45] * t53 - t52;
+        let t55 = k[45] * t45;
+        let t56 = k[0] * (thd[0] * t1);
+        let t57 = t56 + t51;
+        let t58 = k[45] * t57 - t56;
+        let t59 = k[47] * t53;
+        let t60 = k[47] * t45;
+        let t61 = k[47] * t57;
+        let t62 = thd[1] * t3;
+        let t63 = t62 * k[16];
+        let t64 = t48 - t63;
+        let t65 = t63 + k[45] * t64;
+        let t66 = t62 * k[14];
+        let t67 = t66 + t45;
+        let t68 = k[45] * t67 - t66;
+        let t69 = k[0] * (thd[1] * t4);
+        let t70 = t69 + t51;
+        let t71 = k[45] * t70 - t69;
+        let t72 = k[47] * t64;
+        let t73 = k[47] * t67;
+        let t74 = k[47] * t70;
+        let t75 = thd[2] * t8;
+        let t76 = t75 * k[16];
+        let t77 = t48 - t76;
+        let t78 = t76 + k[45] * t77;
+        let t79 = t75 * k[14];
+        let t80 = t45 - t79;
+        let t81 = t79 + k[45] * t80;
+        let t82 = k[0] * (thd[2] * t9);
+        let t83 = t82 + t51;
+        let t84 = k[45] * t83 - t82;
+        let t85 = k[47] * t77;
+        let t86 = k[47] * t80;
+        let t87 = k[47] * t83;
+        let t88 = t2 + t35;
+        let t89 = -t88;
+        let out_kinetic = thd[2] * (thd[2] * k[41])
+            + (thd[1] * (thd[1] * k[41])
+                + (thd[0] * (thd[0] * k[41])
+                    + k[43] * (t45 * t45 + t48 * t48 + t51 * t51)))
+            + k[44] * (t54 * t54 + t55 * t55 + t58 * t58)
+            + k[46] * (t59 * t59 + t60 * t60 + t61 * t61)
+            + k[44] * (t65 * t65 + t68 * t68 + t71 * t71)
+            + k[46] * (t72 * t72 + t73 * t73 + t74 * t74)
+            + k[44] * (t78 * t78 + t81 * t81 + t84 * t84)
+            + k[46] * (t85 * t85 + t86 * t86 + t87 * t87);
+        let out_potential = k[39]
+            * (k[42] * t89 - k[40] * t0 + k[38] * (k[45] * (t2 - t88) - t2) - k[40] * t3
+                + k[38] * (k[45] * (t5 + t89) - t5) - k[40] * t8
+                + k[38] * (k[45] * (t13 + t89) - t13));
         if !(out_kinetic.is_finite() && out_potential.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2769,237 +2810,241 @@ impl<T: Real> Full<T> {
         let t10 = k[12] + t4 * k[14];
         let t11 = t9 - t1 * k[16];
         let t12 = t2 * (t5 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t6 - t0);
-        let t15 = k[0] * (t6 - t3);
-        let t20 = t10 * t17 + t2 * t15;
-        let t14 = t9 - t5;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t2 * t2 + t17 * t17;
-        let t19 = t13 * -(t2 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[24]);
-        let out_fk_disc = t26;
+        let t26 = t12 * t12;
+        let t16 = k[0] * (t6 - t0);
+        let t14 = k[0] * (t6 - t3);
+        let t22 = t10 * t16 + t2 * t14;
+        let t13 = t9 - t5;
+        let t23 = t14 * t11 - t13 * t16;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t15 = t13 * t13 + t10 * t10 + t14 * t14;
+        let t17 = t11 * t11 + t2 * t2 + t16 * t16;
+        let t18 = t2 * t15 + t10 * t17;
+        let t24 = t13 * t17 - t11 * t15;
+        let t19 = -t18;
+        let t28 = t23 * t19 - t22 * t24;
+        let t29 = t26 * (t27 * k[28] - (t18 * t18 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t12;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t19 - t20 * t28;
-        let t30 = t22 - t21 * t28;
-        let t31 = t2 * t29 + t11 * t30;
-        let t32 = -t31;
-        let t33 = t14 * t30 - t10 * t29;
-        let t34 = t12 - t32 - t33;
-        let t35 = t12 * t28;
-        let t36 = t6 * t29 - t7 * t35;
-        let t37 = t27 * (T::from_f64(1.0) / t26);
-        let t38 = k[0] * t37;
-        let t39 = t36 * t38;
-        let t40 = t34 * t39;
-        let t41 = t11 * t35 + t17 * t29;
-        let t42 = t15 * t29 + t14 * t35;
-        let t43 = t21 + t41 - t42;
-        let t44 = s.thd[0] * t39;
-        let t45 = T::from_f64(0.8660254037844386) * (t30 - t10)
-            - T::from_f64(0.5) * (t29 - t14);
-        let t46 = t35 + t15;
-        let t47 = t3 * t45 - t4 * t46;
-        let t48 = t47 * t38;
-        let t49 = s.thd[1] * t48;
-        let t50 = T::from_f64(-0.5) * (t29 - t11)
-            - T::from_f64(0.8660254037844386) * (t2 + t30);
-        let t51 = t35 + t17;
-        let t52 = t0 * t50 - t1 * t51;
-        let t53 = t52 * t38;
-        let t54 = s.thd[2] * t53;
-        let t55 = t43 * t44 - t41 * t49 + t42 * t54;
-        let t56 = t17 * t30 - t2 * t35;
-        let t57 = t10 * t35 + t15 * t30;
-        let t58 = t20 - t56 + t57;
-        let t59 = t58 * t44 + t56 * t49 - t57 * t54;
-        let t60 = t34 * t44 + t32 * t49 + t33 * t54;
-        let t61 = t55 * t55 + t59 * t59 + t60 * t60;
-        let t62 = t61
+        let t21 = t19 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t21 - t22 * t32;
+        let t34 = t25 - t23 * t32;
+        let t35 = t2 * t33 + t11 * t34;
+        let t36 = -t35;
+        let t37 = t13 * t34 - t10 * t33;
+        let t38 = t12 - t36 - t37;
+        let t39 = t12 * t32;
+        let t40 = t6 * t33 - t7 * t39;
+        let t41 = t30 * (T::from_f64(1.0) / t29) * (t12 + t12);
+        let t42 = k[0] * t41;
+        let t43 = t40 * t42;
+        let t44 = t38 * t43;
+        let t45 = t11 * t39 + t16 * t33;
+        let t46 = t14 * t33 + t13 * t39;
+        let t47 = t23 + t45 - t46;
+        let t48 = s.thd[0] * t43;
+        let t49 = T::from_f64(0.8660254037844386) * (t34 - t10)
+            - T::from_f64(0.5) * (t33 - t13);
+        let t50 = t39 + t14;
+        let t51 = t3 * t49 - t4 * t50;
+        let t52 = t51 * t42;
+        let t53 = s.thd[1] * t52;
+        let t54 = T::from_f64(-0.5) * (t33 - t11)
+            - T::from_f64(0.8660254037844386) * (t2 + t34);
+        let t55 = t39 + t16;
+        let t56 = t0 * t54 - t1 * t55;
+        let t57 = t56 * t42;
+        let t58 = s.thd[2] * t57;
+        let t59 = t47 * t48 - t45 * t53 + t46 * t58;
+        let t60 = t16 * t34 - t2 * t39;
+        let t61 = t10 * t39 + t14 * t34;
+        let t62 = t22 - t60 + t61;
+        let t63 = t62 * t48 + t60 * t53 - t61 * t58;
+        let t64 = t38 * t48 + t36 * t53 + t37 * t58;
+        let t65 = t59 * t59 + t63 * t63 + t64 * t64;
+        let t66 = t65
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t7 * t60 + t6 * t59)
-                        + s.thd[0] * (k[0] + t7 * t29 + t6 * t35)) + s.thdd[0] * t36);
-        let t63 = T::from_f64(0.8660254037844386) * t55;
-        let t64 = T::from_f64(0.5) * t59;
-        let t65 = t61
+                    * (T::from_f64(2.0) * (t7 * t64 + t6 * t63)
+                        + s.thd[0] * (k[0] + t7 * t33 + t6 * t39)) + s.thdd[0] * t40);
+        let t67 = T::from_f64(0.8660254037844386) * t59;
+        let t68 = T::from_f64(0.5) * t63;
+        let t69 = t65
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t4 * t60 + t3 * (t63 - t64))
-                        + s.thd[1] * (k[0] + t4 * t45 + t3 * t46)) + s.thdd[1] * t47);
-        let t66 = t61
+                    * (T::from_f64(2.0) * (t4 * t64 + t3 * (t67 - t68))
+                        + s.thd[1] * (k[0] + t4 * t49 + t3 * t50)) + s.thdd[1] * t51);
+        let t70 = t65
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t1 * t60 - t0 * (t64 + t63))
-                        + s.thd[2] * (k[0] + t1 * t50 + t0 * t51)) + s.thdd[2] * t52);
-        let t67 = t37 * (t43 * t62 - t41 * t65 + t42 * t66);
-        let t68 = t43 * t39;
-        let t69 = t67 * t68;
-        let t70 = t37 * (t34 * t62 + t32 * t65 + t33 * t66);
-        let t71 = t37 * (t58 * t62 + t56 * t65 - t57 * t66);
-        let t72 = t58 * t39;
-        let t73 = t70 * t40 + t71 * t72;
-        let t74 = t69 + t73;
-        let t75 = k[38] * t40 + T::from_f64(0.5) * (T::from_f64(2.0) * t74);
-        let t76 = s.thdd[1] * t3;
-        let t77 = s.thd[2] * s.thd[2];
-        let t78 = s.thdd[2] * t0 + t1 * t77;
-        let t79 = s.thd[1] * s.thd[1];
-        let t80 = t4 * t79;
-        let t81 = t76 + t78 + t80;
-        let t82 = t81 * t72;
-        let t83 = s.thd[0] * s.thd[0];
-        let t84 = s.thdd[0] * t7
-            + (s.thdd[1] * t4 + (s.thdd[2] * t1 - t0 * t77) - t3 * t79) - t6 * t83;
-        let t85 = s.thdd[0] * t6 + t7 * t83;
-        let t86 = s.thdd[0] * k[0] + t84 * t40 + t85 * t72;
-        let t87 = t78 - t76 - t80;
-        let t88 = t87 * t68;
-        let t89 = k[0] * (t6 * t71 + t7 * t70);
-        let t90 = t69 + (t74 + (t74 + (t73 + t89)));
-        let t91 = k[46] * t88;
-        let t92 = k[46] * t86;
-        let t93 = k[46] * t90;
-        let t94 = k[46] * t82;
-        let t95 = t32 * t48;
-        let t96 = -t41 * t48;
-        let t97 = t67 * t96;
-        let t98 = t56 * t48;
-        let t99 = t70 * t95 + t71 * t98;
-        let t100 = t97 + t99;
-        let t101 = k[38] * t95 + T::from_f64(0.5) * (T::from_f64(2.0) * t100);
-        let t102 = t31 * t48;
-        let t103 = t81 * t98;
-        let t104 = s.thdd[1] * k[16];
-        let t105 = t103 - t104;
-        let t106 = t84 * t95 + t85 * t98;
-        let t107 = t87 * t96;
-        let t108 = T::from_f64(0.5) * (k[0] * (t3 * t71));
-        let t109 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t67))
-            + k[0] * (t4 * t70);
-        let t110 = t97 + (t100 + (t100 + (t99 + (t109 - t108))));
-        let t111 = k[46] * t107;
-        let t112 = k[46] * t106;
-        let t113 = k[46] * t110;
-        let t114 = t33 * t53;
-        let t115 = t42 * t53;
-        let t116 = t67 * t115;
-        let t117 = -t57 * t53;
-        let t118 = t70 * t114 + t71 * t117;
-        let t119 = t116 + t118;
-        let t120 = k[38] * t114 + T::from_f64(0.5) * (T::from_f64(2.0) * t119);
-        let t121 = t81 * t117;
-        let t122 = s.thdd[2] * k[16];
-        let t123 = t121 - t122;
-        let t124 = t84 * t114 + t85 * t117;
-        let t125 = t87 * t115;
-        let t126 = s.thdd[2] * k[14];
+                    * (T::from_f64(2.0) * (t1 * t64 - t0 * (t68 + t67))
+                        + s.thd[2] * (k[0] + t1 * t54 + t0 * t55)) + s.thdd[2] * t56);
+        let t71 = t41 * (t47 * t66 - t45 * t69 + t46 * t70);
+        let t72 = t47 * t43;
+        let t73 = t71 * t72;
+        let t74 = t41 * (t38 * t66 + t36 * t69 + t37 * t70);
+        let t75 = t41 * (t62 * t66 + t60 * t69 - t61 * t70);
+        let t76 = t62 * t43;
+        let t77 = t74 * t44 + t75 * t76;
+        let t78 = t73 + t77;
+        let t79 = k[39] * t44 + T::from_f64(0.5) * (T::from_f64(2.0) * t78);
+        let t80 = s.thdd[1] * t3;
+        let t81 = s.thd[2] * s.thd[2];
+        let t82 = s.thdd[2] * t0 + t1 * t81;
+        let t83 = s.thd[1] * s.thd[1];
+        let t84 = t4 * t83;
+        let t85 = t80 + t82 + t84;
+        let t86 = t85 * t76;
+        let t87 = s.thd[0] * s.thd[0];
+        let t88 = s.thdd[0] * t7
+            + (s.thdd[1] * t4 + (s.thdd[2] * t1 - t0 * t81) - t3 * t83) - t6 * t87;
+        let t89 = s.thdd[0] * t6 + t7 * t87;
+        let t90 = s.thdd[0] * k[0] + t88 * t44 + t89 * t76;
+        let t91 = t82 - t80 - t84;
+        let t92 = t91 * t72;
+        let t93 = k[0] * (t6 * t75 + t7 * t74);
+        let t94 = t73 + (t78 + (t78 + (t77 + t93)));
+        let t95 = k[47] * t92;
+        let t96 = k[47] * t90;
+        let t97 = k[47] * t94;
+        let t98 = k[47] * t86;
+        let t99 = t36 * t52;
+        let t100 = -t45 * t52;
+        let t101 = t71 * t100;
+        let t102 = t60 * t52;
+        let t103 = t74 * t99 + t75 * t102;
+        let t104 = t101 + t103;
+        let t105 = k[39] * t99 + T::from_f64(0.5) * (T::from_f64(2.0) * t104);
+        let t106 = t35 * t52;
+        let t107 = t85 * t102;
+        let t108 = s.thdd[1] * k[16];
+        let t109 = t107 - t108;
+        let t110 = t88 * t99 + t89 * t102;
+        let t111 = t91 * t100;
+        let t112 = T::from_f64(0.5) * (k[0] * (t3 * t75));
+        let t113 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t71))
+            + k[0] * (t4 * t74);
+        let t114 = t101 + (t104 + (t104 + (t103 + (t113 - t112))));
+        let t115 = k[47] * t111;
+        let t116 = k[47] * t110;
+        let t117 = k[47] * t114;
+        let t118 = t37 * t57;
+        let t119 = t46 * t57;
+        let t120 = t71 * t119;
+        let t121 = -t61 * t57;
+        let t122 = t74 * t118 + t75 * t121;
+        let t123 = t120 + t122;
+        let t124 = k[39] * t118 + T::from_f64(0.5) * (T::from_f64(2.0) * t123);
+        let t125 = t85 * t121;
+        let t126 = s.thdd[2] * k[16];
         let t127 = t125 - t126;
-        let t128 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t67))
-            + T::from_f64(0.5) * (k[0] * (t0 * t71));
-        let t129 = k[0] * (t1 * t70);
-        let t130 = t116 + (t119 + (t119 + (t118 + (t129 - t128))));
-        let t131 = k[46] * t124;
-        let t132 = k[46] * t130;
-        let out_y1_1 = t75;
-        let out_y1_2 = t75;
+        let t128 = t88 * t118 + t89 * t121;
+        let t129 = t91 * t119;
+        let t130 = s.thdd[2] * k[14];
+        let t131 = t129 - t130;
+        let t132 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t71))
+            + T::from_f64(0.5) * (k[0] * (t0 * t75));
+        let t133 = k[0] * (t1 * t74);
+        let t134 = t120 + (t123 + (t123 + (t122 + (t133 - t132))));
+        let t135 = k[47] * t128;
+        let t136 = k[47] * t134;
+        let out_y1_1 = t79;
+        let out_y1_2 = t79;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[47] * t7;
+        let out_y1_4 = k[48] * t7;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[30] - t7 * k[48];
-        let out_y1_9 = k[46]
-            * (k[38] * (t40 + (t8 + (t40 + t40))) + k[16] * t82 - k[0] * t86
-                + k[14] * t88 - s.thdd[0] * k[30]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t89));
+        let out_y1_8 = s.thdd[0] * k[31] - t7 * k[49];
+        let out_y1_9 = k[47]
+            * (k[39] * (t44 + (t8 + (t44 + t44))) + k[16] * t86 - k[0] * t90
+                + k[14] * t92 - s.thdd[0] * k[31]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t93));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[46]
-                * (t90 * k[46] - t82 * k[51] + t86 * k[50] - t88 * k[55]
-                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t91))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t92))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t93)
-                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t94))));
+            * (k[47]
+                * (t94 * k[47] - t86 * k[52] + t90 * k[51] - t92 * k[56]
+                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * t95))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t96))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t97)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * t98))));
         let out_y1_11 = T::from_f64(0.5)
-            * (k[52] * t92 - k[54] * t91 - k[50] * t94 + k[49] * t93);
+            * (k[53] * t96 - k[55] * t95 - k[51] * t98 + k[50] * t97);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
         let out_y1_14 = T::from_f64(0.0);
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t101;
-        let out_y2_2 = t101;
+        let out_y2_1 = t105;
+        let out_y2_2 = t105;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[47] * t4;
+        let out_y2_4 = k[48] * t4;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[30] - t4 * k[48];
-        let out_y2_9 = k[46]
-            * (k[38] * (k[0] * t4 - (t102 + t102) - t102) + k[16] * t105 - k[0] * t106
-                + k[14] * t107 - s.thdd[1] * k[56] - s.thdd[1] * k[56]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t108 - t109))
-                - s.thdd[1] * k[57]);
+        let out_y2_8 = s.thdd[1] * k[31] - t4 * k[49];
+        let out_y2_9 = k[47]
+            * (k[39] * (k[0] * t4 - (t106 + t106) - t106) + k[16] * t109 - k[0] * t110
+                + k[14] * t111 - s.thdd[1] * k[57] - s.thdd[1] * k[57]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t112 - t113))
+                - s.thdd[1] * k[58]);
         let out_y2_10 = T::from_f64(0.5)
-            * (k[46]
-                * (k[46] * t110 - k[51] * t105 + k[50] * t106 - k[55] * t107
-                    + s.thdd[1] * k[58]
+            * (k[47]
+                * (k[47] * t114 - k[52] * t109 + k[51] * t110 - k[56] * t111
+                    + s.thdd[1] * k[59]
                     + k[14]
-                        * (s.thdd[1] * k[55]
-                            - T::from_f64(2.0) * (T::from_f64(0.5) * t111))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t112))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t113)
-                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[46] * t105)))));
+                        * (s.thdd[1] * k[56]
+                            - T::from_f64(2.0) * (T::from_f64(0.5) * t115))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t116))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t117)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[47] * t109)))));
         let out_y2_11 = T::from_f64(0.5)
-            * (k[54] * (s.thdd[1] * k[53] - t111) + k[52] * t112
-                + k[50] * (k[46] * (t104 - t103)) + k[49] * t113);
+            * (k[55] * (s.thdd[1] * k[54] - t115) + k[53] * t116
+                + k[51] * (k[47] * (t108 - t107)) + k[50] * t117);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
         let out_y2_14 = T::from_f64(0.0);
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t120;
-        let out_y3_2 = t120;
+        let out_y3_1 = t124;
+        let out_y3_2 = t124;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[47] * t1;
+        let out_y3_4 = k[48] * t1;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[30] - t1 * k[48];
-        let out_y3_9 = k[46]
-            * (k[38] * (t114 + (k[0] * t1 + (t114 + t114))) + k[16] * t123 - k[0] * t124
-                + k[14] * t127 - s.thdd[2] * k[56]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t128 - t129))
-                - s.thdd[2] * k[57]);
+        let out_y3_8 = s.thdd[2] * k[31] - t1 * k[49];
+        let out_y3_9 = k[47]
+            * (k[39] * (t118 + (k[0] * t1 + (t118 + t118))) + k[16] * t127 - k[0] * t128
+                + k[14] * t131 - s.thdd[2] * k[57]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t132 - t133))
+                - s.thdd[2] * k[58]);
         let out_y3_10 = T::from_f64(0.5)
-            * (k[46]
-                * (k[46] * t130 - k[51] * t123 + k[50] * t124 - k[55] * t127
-                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[46] * t127)))
-                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t131))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * t132)
-                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[46] * t123)))));
+            * (k[47]
+                * (k[47] * t134 - k[52] * t127 + k[51] * t128 - k[56] * t131
+                    - k[14] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[47] * t131)))
+                    + k[0] * (T::from_f64(2.0) * (T::from_f64(0.5) * t135))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * t136)
+                    - k[16] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[47] * t127)))));
         let out_y3_11 = T::from_f64(0.5)
-            * (k[54] * (k[46] * (t126 - t125)) + k[52] * t131
-                + k[50] * (k[46] * (t122 - t121)) + k[49] * t132);
+            * (k[55] * (k[47] * (t130 - t129)) + k[53] * t135
+                + k[51] * (k[47] * (t126 - t125)) + k[50] * t136);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
         let out_y3_14 = s.thd[2];
@@ -3149,7 +3194,7 @@ impl<T: Real> Full<T> {
         let t23 = t15 * t20;
         let t24 = s.xdd[2] * T::from_f64(2.0);
         let t25 = t17 * t20;
-        let t26 = T::from_f64(0.5) * (-(t0 * t21) - t22 * t23 - t24 * t25) - k[38] * t25;
+        let t26 = T::from_f64(0.5) * (-(t0 * t21) - t22 * t23 - t24 * t25) - k[39] * t25;
         let t27 = k[0] * t11;
         let t28 = s.thd[2] * s.thd[2];
         let t29 = t4 * t28;
@@ -3174,104 +3219,104 @@ impl<T: Real> Full<T> {
         let t48 = k[0] * t10 - t21;
         let t49 = s.xdd[2] + k[0] * (t39 - s.thd[0] * (s.thd[0] * t10));
         let t50 = s.xdd[0] + k[0] * (t45 + s.thd[0] * (s.thd[0] * t11));
-        let t51 = s.xdd[2] * k[49];
+        let t51 = s.xdd[2] * k[50];
         let t52 = t31 - t32;
-        let t53 = t51 - k[52] * t52;
+        let t53 = t51 - k[53] * t52;
         let t54 = T::from_f64(0.5) * t53;
         let t55 = t29 - t33;
-        let t56 = t51 - k[52] * t55;
+        let t56 = t51 - k[53] * t55;
         let t57 = T::from_f64(0.5) * t56;
-        let t58 = s.xdd[0] * k[46];
-        let t59 = t36 * k[51];
+        let t58 = s.xdd[0] * k[47];
+        let t59 = t36 * k[52];
         let t60 = t58 - t59;
-        let t61 = t34 * k[51];
+        let t61 = t34 * k[52];
         let t62 = t58 - t61;
-        let t63 = t51 - k[52] * t40;
+        let t63 = t51 - k[53] * t40;
         let t64 = T::from_f64(0.5) * t63;
-        let t65 = t36 * k[55];
-        let t66 = s.xdd[1] * k[49];
+        let t65 = t36 * k[56];
+        let t66 = s.xdd[1] * k[50];
         let t67 = t65 + t66;
-        let t68 = s.xdd[1] * k[46];
-        let t69 = t34 * k[55];
+        let t68 = s.xdd[1] * k[47];
+        let t69 = t34 * k[56];
         let t70 = t68 - t69;
-        let t71 = t46 * k[50];
+        let t71 = t46 * k[51];
         let t72 = s.xdd[2] + k[0] * (t33 - s.thd[2] * (s.thd[2] * t4));
-        let t73 = k[46] * t25;
+        let t73 = k[47] * t25;
         let t74 = T::from_f64(2.0) * (T::from_f64(0.5) * t73);
         let t75 = s.xdd[1] - t34 * k[14];
-        let t76 = k[46] * t23;
+        let t76 = k[47] * t23;
         let t77 = T::from_f64(2.0) * (T::from_f64(0.5) * t76);
         let t78 = s.xdd[0] - k[16] * t34;
-        let t79 = k[46] * t21;
+        let t79 = k[47] * t21;
         let t80 = T::from_f64(2.0) * (T::from_f64(0.5) * t79);
         let t81 = s.xdd[2] + k[0] * (t32 - s.thd[1] * (s.thd[1] * t1));
         let t82 = s.xdd[1] + k[14] * t36;
         let t83 = s.xdd[0] - k[16] * t36;
-        let t84 = k[46] * t42;
-        let t85 = k[46] * t48;
-        let t86 = s.xdd[0] * k[49];
-        let t87 = t86 + k[52] * t46;
-        let t88 = s.xdd[1] * k[49];
-        let t89 = t86 - k[50] * t36;
-        let t90 = t88 + k[54] * t36;
-        let t91 = t86 - k[50] * t34;
-        let t92 = t88 - t34 * k[54];
-        let t93 = k[59] + s.x[0] * k[16];
+        let t84 = k[47] * t42;
+        let t85 = k[47] * t48;
+        let t86 = s.xdd[0] * k[50];
+        let t87 = t86 + k[53] * t46;
+        let t88 = s.xdd[1] * k[50];
+        let t89 = t86 - k[51] * t36;
+        let t90 = t88 + k[55] * t36;
+        let t91 = t86 - k[51] * t34;
+        let t92 = t88 - t34 * k[55];
+        let t93 = k[60] + s.x[0] * k[16];
         let t94 = s.x[1] * k[14];
         let t95 = t19 * (t1 * (t93 - t94) - k[0] * (s.x[2] * t2));
         let t96 = (s.x[1] * t13 - t12 * t8) * t95;
         let t97 = (t16 * t8 - s.x[1] * t6) * t95;
         let t98 = (t12 * t6 - t16 * t13) * t95;
-        let t99 = k[38] * t96 + T::from_f64(0.5) * (t0 * t97 + t22 * t98 + t24 * t96);
+        let t99 = k[39] * t96 + T::from_f64(0.5) * (t0 * t97 + t22 * t98 + t24 * t96);
         let t100 = k[0] * t2;
         let t101 = k[0] * t52;
         let t102 = t100 + t96;
         let t103 = t1 * k[14] + t98;
         let t104 = t97 - t1 * k[16];
         let t105 = k[0] * t55;
-        let t106 = t71 + s.xdd[0] * k[49];
-        let t107 = k[46] * t96;
+        let t106 = t71 + s.xdd[0] * k[50];
+        let t107 = k[47] * t96;
         let t108 = T::from_f64(2.0) * (T::from_f64(0.5) * t107);
-        let t109 = k[46] * t98;
+        let t109 = k[47] * t98;
         let t110 = T::from_f64(2.0) * (T::from_f64(0.5) * t109);
-        let t111 = k[46] * t97;
+        let t111 = k[47] * t97;
         let t112 = T::from_f64(2.0) * (T::from_f64(0.5) * t111);
-        let t113 = k[46] * t102;
-        let t114 = k[46] * t103;
-        let t115 = k[46] * t104;
+        let t113 = k[47] * t102;
+        let t114 = k[47] * t103;
+        let t115 = k[47] * t104;
         let t116 = t19 * (t4 * (t94 + t93) - k[0] * (s.x[2] * t5));
         let t117 = (t12 * t3 - s.x[1] * t14) * t116;
         let t118 = (s.x[1] * t7 - t16 * t3) * t116;
         let t119 = (t16 * t14 - t12 * t7) * t116;
-        let t120 = k[38] * t117
+        let t120 = k[39] * t117
             + T::from_f64(0.5) * (t0 * t118 + t22 * t119 + t24 * t117);
         let t121 = k[0] * t5;
         let t122 = t121 + t117;
         let t123 = t119 - t4 * k[14];
         let t124 = t118 - t4 * k[16];
-        let t125 = k[46] * t122;
-        let t126 = k[46] * t123;
-        let t127 = k[46] * t124;
-        let t128 = k[46] * t117;
+        let t125 = k[47] * t122;
+        let t126 = k[47] * t123;
+        let t127 = k[47] * t124;
+        let t128 = k[47] * t117;
         let t129 = T::from_f64(2.0) * (T::from_f64(0.5) * t128);
-        let t130 = k[46] * t119;
+        let t130 = k[47] * t119;
         let t131 = T::from_f64(2.0) * (T::from_f64(0.5) * t130);
-        let t132 = k[46] * t118;
+        let t132 = k[47] * t118;
         let t133 = T::from_f64(2.0) * (T::from_f64(0.5) * t132);
         let out_y1_1 = t26;
         let out_y1_2 = t26;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[47] * t11;
+        let out_y1_4 = k[48] * t11;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[30] - t11 * k[48];
-        let out_y1_9 = k[46]
-            * (k[38] * (t27 - (t25 + t25) - t25) - k[0] * (t29 + t31 - t32 - t33) * t25
+        let out_y1_8 = s.thdd[0] * k[31] - t11 * k[49];
+        let out_y1_9 = k[47]
+            * (k[39] * (t27 - (t25 + t25) - t25) - k[0] * (t29 + t31 - t32 - t33) * t25
                 - (t35 + t37) * t21 + t41 * t42 + (t43 - t44) * t23 - t47 * t48
                 - t49 * (t11 * k[0]) - t50 * (t10 * k[0]));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[46]
+            * (k[47]
                 * ((-t54 - t57) * t25 + (-t60 - t62) * t21 + t64 * t42
                     + (-t67 - t70) * t23 + (t58 + t71) * t48 - t72 * t74 - t75 * t77
                     - t78 * t80 - t81 * t74 - t82 * t77 - t83 * t80
@@ -3290,18 +3335,18 @@ impl<T: Real> Full<T> {
         let out_y2_1 = t99;
         let out_y2_2 = t99;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[47] * t2;
+        let out_y2_4 = k[48] * t2;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[30] - t2 * k[48];
-        let out_y2_9 = k[46]
+        let out_y2_8 = s.thdd[1] * k[31] - t2 * k[49];
+        let out_y2_9 = k[47]
             * (t83 * (t1 * k[16])
-                + (k[38] * (t96 + (t100 + (t96 + t96))) + t101 * t102 - t43 * t103
+                + (k[39] * (t96 + (t100 + (t96 + t96))) + t101 * t102 - t43 * t103
                     + t37 * t104 + (t105 + t41) * t96 + t44 * t98 + (t35 - t47) * t97
                     - t81 * (t2 * k[0]) - t82 * (t1 * k[14])));
         let out_y2_10 = T::from_f64(0.5)
-            * (k[46]
+            * (k[47]
                 * (t54 * t102 + (t68 + t65) * t103 + t60 * t104 + (t64 + t57) * t96
                     + (t66 - t69) * t98 + (t106 - t61) * t97 + t72 * t108 + t75 * t110
                     + t78 * t112 + t81 * (T::from_f64(2.0) * (T::from_f64(0.5) * t113))
@@ -3320,19 +3365,19 @@ impl<T: Real> Full<T> {
         let out_y3_1 = t120;
         let out_y3_2 = t120;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[47] * t5;
+        let out_y3_4 = k[48] * t5;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[30] - t5 * k[48];
-        let out_y3_9 = k[46]
+        let out_y3_8 = s.thdd[2] * k[31] - t5 * k[49];
+        let out_y3_9 = k[47]
             * (t78 * (t4 * k[16])
                 + (t75 * (t4 * k[14])
-                    + (k[38] * (t117 + (t121 + (t117 + t117))) + t105 * t122 + t44 * t123
+                    + (k[39] * (t117 + (t121 + (t117 + t117))) + t105 * t122 + t44 * t123
                         + t35 * t124 + (t101 + t41) * t117 - t43 * t119
                         + (t37 - t47) * t118 - t72 * (t5 * k[0]))));
         let out_y3_10 = T::from_f64(0.5)
-            * (k[46]
+            * (k[47]
                 * (t57 * t122 + t70 * t123 + t62 * t124 + (t64 + t54) * t117 + t67 * t119
                     + (t106 - t59) * t118
                     + t72 * (T::from_f64(2.0) * (T::from_f64(0.5) * t125))

@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 129 +, 61 -, 301 *, 4 /, 3 neg, 3 sin, 3 cos, 3 other (507 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-// Prepared once per robot: 135 operations.
+// Prepared once per robot: 136 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -17,12 +17,12 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 129 +, 61 -, 301 *, 4 /, 3 neg, 3 sin, 3 cos, 3 other (507 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 8 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (17 in all).
-/// Prepared once per robot: 135 operations.
+/// Prepared once per robot: 136 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct PaperForm<T> {
     params: Params,
-    k: [T; 83],
+    k: [T; 84],
     tol: [T; 7],
 }
 #[allow(dead_code)]
@@ -38,16 +38,16 @@ impl<T: Real> PaperForm<T> {
                 consistency_tol::<T>() * k[11],
                 singular_tol::<T>() * k[50],
                 singular_tol::<T>() * k[11],
-                singular_tol::<T>() * k[53],
-                -(singular_tol::<T>() * k[59]),
-                singular_tol::<T>() * k[60],
+                singular_tol::<T>() * k[54],
+                -(singular_tol::<T>() * k[60]),
                 singular_tol::<T>() * k[61],
+                singular_tol::<T>() * k[62],
             ],
             k,
         })
     }
     /// The coefficients, each distinct one once.
-    fn prepare(p: &Params) -> [T; 83] {
+    fn prepare(p: &Params) -> [T; 84] {
         let p_i1 = T::from_f64(p.i1);
         let p_i2 = T::from_f64(p.i2);
         let p_i3 = T::from_f64(p.i3);
@@ -169,6 +169,7 @@ impl<T: Real> PaperForm<T> {
             p37,
             p20,
             p19 * T::from_f64(1.5),
+            p12 * T::from_f64(4.0),
             p38 * p38 * p38 * p38 * p38 * p38 * p38 * p38,
             -p_l1,
             p36,
@@ -736,296 +737,300 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t14 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t10 * t14 + t4 * t15;
+        let t14 = t13 * t13;
+        let t15 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t10 * t15 + t4 * t16;
         let t18 = t9 - t7;
-        let t22 = t15 * t12 - t18 * t14;
-        let t26 = t16 * t16 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t13;
-        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
-        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
-        let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t23 = t17 * (t18 * t20 - t12 * t19);
-        let t24 = t16 * t21 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t19 = t16 * t12 - t18 * t15;
+        let t20 = t17 * t17 + t19 * t19 + t14;
+        let t21 = t18 * t18 + t10 * t10 + t16 * t16;
+        let t22 = t12 * t12 + t4 * t4 + t15 * t15;
+        let t23 = t4 * t21 + t10 * t22;
+        let t24 = t18 * t22 - t12 * t21;
+        let t25 = -t23;
+        let t26 = t19 * t25 - t17 * t24;
+        let t27 = t14 * (t20 * k[53] - (t23 * t23 + t24 * t24)) - t26 * t26;
         let out_fk_disc = t27;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t14 * t20;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t30 = T::from_f64(0.5) / t13;
+        let t28 = t27.sqrt();
+        let t33 = t30 * t28;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t32 = t23 - t22 * t30;
-        let t81 = k[11] - t32 * t32;
-        let out_passive1 = t81;
+        let t32 = t24 * t30;
+        let t31 = t25 * t30;
+        let t34 = (t17 * t31 + t19 * t32 + t33) * (T::from_f64(1.0) / t20);
+        let t36 = t32 - t19 * t34;
+        let t85 = k[11] - t36 * t36;
+        let out_passive1 = t85;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t31 = t16 * t30;
-        let t34 = t21 - t31;
-        let t46 = t34 - t18;
-        let t45 = t32 - t10;
-        let t113 = T::from_f64(0.5) * t45;
-        let t157 = T::from_f64(-0.8660254037844386) * t46 - t113;
-        let out_passive2 = k[11] - t157 * t157;
+        let t35 = t17 * t34;
+        let t38 = t31 - t35;
+        let t50 = t38 - t18;
+        let t49 = t36 - t10;
+        let t117 = T::from_f64(0.5) * t49;
+        let t161 = T::from_f64(-0.8660254037844386) * t50 - t117;
+        let out_passive2 = k[11] - t161 * t161;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t52 = t34 - t12;
-        let t53 = t4 + t32;
-        let t87 = T::from_f64(0.5) * t53;
-        let t158 = T::from_f64(0.8660254037844386) * t52 - t87;
-        let out_passive3 = k[11] - t158 * t158;
+        let t56 = t38 - t12;
+        let t57 = t4 + t36;
+        let t91 = T::from_f64(0.5) * t57;
+        let t162 = T::from_f64(0.8660254037844386) * t56 - t91;
+        let out_passive3 = k[11] - t162 * t162;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t29 = t28 * (T::from_f64(1.0) / t27);
-        let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t35 = t18 * t32 - t10 * t34;
-        let t36 = t13 - t33 - t35;
-        let t37 = t13 * t30;
-        let t38 = t12 * t37 + t14 * t34;
-        let t39 = t15 * t34 + t18 * t37;
-        let t40 = t22 + t38 - t39;
-        let t41 = t0 * t34 - t1 * t37;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t44 = s.thd[0] * t43;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t37 + t15;
-        let t49 = t5 * t47 - t6 * t48;
-        let t50 = t49 * t42;
-        let t51 = s.thd[1] * t50;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t37 + t14;
-        let t56 = t2 * t54 - t3 * t55;
-        let t57 = t56 * t42;
-        let t58 = s.thd[2] * t57;
-        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
-        let t60 = t59 * t59;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t1 * t66 + t0 * t64;
-        let t70 = t68
+        let t29 = t28 * (T::from_f64(1.0) / t27) * (t13 + t13);
+        let t37 = t4 * (t35 - t31) - t12 * t36;
+        let t39 = t18 * t36 - t10 * t38;
+        let t40 = t13 - t37 - t39;
+        let t41 = t13 * t34;
+        let t42 = t12 * t41 + t15 * t38;
+        let t43 = t16 * t38 + t18 * t41;
+        let t44 = t19 + t42 - t43;
+        let t45 = t0 * t38 - t1 * t41;
+        let t46 = k[0] * t29;
+        let t47 = t45 * t46;
+        let t48 = s.thd[0] * t47;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t41 + t16;
+        let t53 = t5 * t51 - t6 * t52;
+        let t54 = t53 * t46;
+        let t55 = s.thd[1] * t54;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t41 + t15;
+        let t60 = t2 * t58 - t3 * t59;
+        let t61 = t60 * t46;
+        let t62 = s.thd[2] * t61;
+        let t63 = t44 * t48 - t42 * t55 + t43 * t62;
+        let t64 = t63 * t63;
+        let t65 = t15 * t36 - t4 * t41;
+        let t66 = t10 * t41 + t16 * t36;
+        let t67 = t17 - t65 + t66;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t40 * t48 + t37 * t55 + t39 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t1 * t70 + t0 * t68;
+        let t74 = t72
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
-                    + s.thdd[0] * t41);
-        let t71 = t6 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t59;
-        let t73 = T::from_f64(0.5) * t64;
-        let t74 = t68
+                    * (T::from_f64(2.0) * t73 + s.thd[0] * (k[0] + t1 * t38 + t0 * t41))
+                    + s.thdd[0] * t45);
+        let t75 = t6 * t70;
+        let t76 = T::from_f64(0.8660254037844386) * t63;
+        let t77 = T::from_f64(0.5) * t68;
+        let t78 = t72
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t71 + t5 * (t72 - t73))
-                        + s.thd[1] * (k[0] + t6 * t47 + t5 * t48)) + s.thdd[1] * t49);
-        let t75 = t3 * t66;
-        let t76 = t68
+                    * (T::from_f64(2.0) * (t75 + t5 * (t76 - t77))
+                        + s.thd[1] * (k[0] + t6 * t51 + t5 * t52)) + s.thdd[1] * t53);
+        let t79 = t3 * t70;
+        let t80 = t72
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t75 - t2 * (t73 + t72))
-                        + s.thd[2] * (k[0] + t3 * t54 + t2 * t55)) + s.thdd[2] * t56);
-        let t77 = t29 * (t36 * t70 + t33 * t74 + t35 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
-        let t80 = t0 * t79;
-        let t82 = T::from_f64(1.0) / t81;
-        let t83 = s.thd[2] * s.thd[2];
-        let t84 = s.thdd[2] * t2 + t3 * t83;
-        let t85 = t79 - k[25] * t84;
-        let t86 = k[51] + t8 + t34;
-        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
-        let t89 = k[11] - t88 * t88;
-        if !(t89 != T::zero()) {
+                    * (T::from_f64(2.0) * (t79 - t2 * (t77 + t76))
+                        + s.thd[2] * (k[0] + t3 * t58 + t2 * t59)) + s.thdd[2] * t60);
+        let t81 = t29 * (t40 * t74 + t37 * t78 + t39 * t80);
+        let t82 = k[7] * t81 - k[8];
+        let t83 = t29 * (t67 * t74 + t65 * t78 - t66 * t80);
+        let t84 = t0 * t83;
+        let t86 = T::from_f64(1.0) / t85;
+        let t87 = s.thd[2] * s.thd[2];
+        let t88 = s.thdd[2] * t2 + t3 * t87;
+        let t89 = t83 - k[25] * t88;
+        let t90 = k[51] + t8 + t38;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t93 = k[11] - t92 * t92;
+        if !(t93 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = k[12] * t90;
-        let t92 = s.thd[2] * t2;
-        let t93 = t64 - t92 * k[25];
-        let t94 = t59 - t92 * k[23];
-        let t95 = T::from_f64(0.8660254037844386) * t93 - T::from_f64(0.5) * t94;
-        let t96 = T::from_f64(2.0) * t88;
-        let t97 = t90 * t90;
-        let t98 = t95 * t96 * t97;
-        let t99 = k[12] * t98;
-        let t100 = t88 * t95;
-        let t101 = k[12] * (T::from_f64(2.0) * (t90 * t100));
-        let t102 = t95 * (t90 * t101);
-        let t103 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
-        let t104 = t103 - t84 * k[23];
-        let t105 = t102
-            + t88
-                * (t98 * t101
-                    + t90
+        let t94 = T::from_f64(1.0) / t93;
+        let t95 = k[12] * t94;
+        let t96 = s.thd[2] * t2;
+        let t97 = t68 - t96 * k[25];
+        let t98 = t63 - t96 * k[23];
+        let t99 = T::from_f64(0.8660254037844386) * t97 - T::from_f64(0.5) * t98;
+        let t100 = T::from_f64(2.0) * t92;
+        let t101 = t94 * t94;
+        let t102 = t99 * t100 * t101;
+        let t103 = k[12] * t102;
+        let t104 = t92 * t99;
+        let t105 = k[12] * (T::from_f64(2.0) * (t94 * t104));
+        let t106 = t99 * (t94 * t105);
+        let t107 = t29 * (t44 * t74 - t42 * t78 + t43 * t80);
+        let t108 = t107 - t88 * k[23];
+        let t109 = t106
+            + t92
+                * (t102 * t105
+                    + t94
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t100 * t98
-                                    + t90
-                                        * (t95 * t95
-                                            + t88
-                                                * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t104))))));
-        let t106 = k[0] * (s.thd[2] * t3) + t66;
-        let t107 = t96
-            * (t97 * (k[12] * (t93 * t93 + t94 * t94 + t106 * t106) - t100 * t101));
-        let t108 = s.thdd[1] * t5;
-        let t109 = s.thd[1] * s.thd[1];
-        let t110 = t6 * t109;
-        let t111 = t108 + t110;
-        let t112 = t79 - k[25] * t111;
-        let t114 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t113;
-        let t115 = k[11] - t114 * t114;
-        if !(t115 != T::zero()) {
+                                * (t104 * t102
+                                    + t94
+                                        * (t99 * t99
+                                            + t92
+                                                * (T::from_f64(0.8660254037844386) * t89
+                                                    - T::from_f64(0.5) * t108))))));
+        let t110 = k[0] * (s.thd[2] * t3) + t70;
+        let t111 = t100
+            * (t101 * (k[12] * (t97 * t97 + t98 * t98 + t110 * t110) - t104 * t105));
+        let t112 = s.thdd[1] * t5;
+        let t113 = s.thd[1] * s.thd[1];
+        let t114 = t6 * t113;
+        let t115 = t112 + t114;
+        let t116 = t83 - k[25] * t115;
+        let t118 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t117;
+        let t119 = k[11] - t118 * t118;
+        if !(t119 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t116 = T::from_f64(1.0) / t115;
-        let t117 = k[12] * t116;
-        let t118 = s.thd[1] * t5;
-        let t119 = t64 - t118 * k[25];
-        let t120 = t118 * k[23] + t59;
-        let t121 = T::from_f64(-0.8660254037844386) * t119 - T::from_f64(0.5) * t120;
-        let t122 = T::from_f64(2.0) * t114;
-        let t123 = t116 * t116;
-        let t124 = t121 * t122 * t123;
-        let t125 = k[12] * t124;
-        let t126 = t114 * t121;
-        let t127 = k[12] * (T::from_f64(2.0) * (t116 * t126));
-        let t128 = t121 * (t116 * t127);
-        let t129 = k[23] * t111 + t103;
-        let t130 = t128
-            + t114
-                * (t124 * t127
-                    + t116
+        let t120 = T::from_f64(1.0) / t119;
+        let t121 = k[12] * t120;
+        let t122 = s.thd[1] * t5;
+        let t123 = t68 - t122 * k[25];
+        let t124 = t122 * k[23] + t63;
+        let t125 = T::from_f64(-0.8660254037844386) * t123 - T::from_f64(0.5) * t124;
+        let t126 = T::from_f64(2.0) * t118;
+        let t127 = t120 * t120;
+        let t128 = t125 * t126 * t127;
+        let t129 = k[12] * t128;
+        let t130 = t118 * t125;
+        let t131 = k[12] * (T::from_f64(2.0) * (t120 * t130));
+        let t132 = t125 * (t120 * t131);
+        let t133 = k[23] * t115 + t107;
+        let t134 = t132
+            + t118
+                * (t128 * t131
+                    + t120
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t126 * t124
-                                    + t116
-                                        * (t121 * t121
-                                            + t114
-                                                * (T::from_f64(-0.8660254037844386) * t112
-                                                    - T::from_f64(0.5) * t129))))));
-        let t131 = k[0] * (s.thd[1] * t6) + t66;
-        let t132 = t128
-            - t122
-                * (t123
-                    * (k[12] * (t119 * t119 + t120 * t120 + t131 * t131) - t126 * t127));
-        let t133 = s.thdd[0] * t0;
-        let t134 = s.thd[0] * s.thd[0];
-        let t135 = T::from_f64(2.0) * t85 * t91 + T::from_f64(2.0) * t93 * t99
-            - T::from_f64(0.8660254037844386) * t105
-            - T::from_f64(0.8660254037844386) * (t107 - t102)
-            + (T::from_f64(2.0) * t112 * t117 + T::from_f64(2.0) * t119 * t125
-                + T::from_f64(0.8660254037844386) * t130
-                - T::from_f64(0.8660254037844386) * t132
-                + (k[9] * (t133 + t1 * t134)
-                    + (k[27] * (t108 + (t84 + t110)) + k[28] * t79)
-                    + t82
+                                * (t130 * t128
+                                    + t120
+                                        * (t125 * t125
+                                            + t118
+                                                * (T::from_f64(-0.8660254037844386) * t116
+                                                    - T::from_f64(0.5) * t133))))));
+        let t135 = k[0] * (s.thd[1] * t6) + t70;
+        let t136 = t132
+            - t126
+                * (t127
+                    * (k[12] * (t123 * t123 + t124 * t124 + t135 * t135) - t130 * t131));
+        let t137 = s.thdd[0] * t0;
+        let t138 = s.thd[0] * s.thd[0];
+        let t139 = T::from_f64(2.0) * t89 * t95 + T::from_f64(2.0) * t97 * t103
+            - T::from_f64(0.8660254037844386) * t109
+            - T::from_f64(0.8660254037844386) * (t111 - t106)
+            + (T::from_f64(2.0) * t116 * t121 + T::from_f64(2.0) * t123 * t129
+                + T::from_f64(0.8660254037844386) * t134
+                - T::from_f64(0.8660254037844386) * t136
+                + (k[9] * (t137 + t1 * t138)
+                    + (k[27] * (t112 + (t88 + t114)) + k[28] * t83)
+                    + t86
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t82 * (t32 * (t0 * t59))))
-                            + (t133 * k[17] + k[13] * t79
-                                + k[16] * (t82 * (t32 * (t64 * t59)))))));
-        let t136 = k[13] * t103;
-        let t137 = T::from_f64(2.0) * t104 * t91 + T::from_f64(2.0) * t94 * t99
-            + T::from_f64(0.5) * t105 - T::from_f64(0.5) * (t102 - t107)
-            + (T::from_f64(2.0) * t129 * t117 + T::from_f64(2.0) * t120 * t125
-                + T::from_f64(0.5) * t130 - T::from_f64(0.5) * t132
-                + (k[30] * (t84 - t110 - t108) + k[28] * t103
-                    + t82
-                        * (t136
-                            + t32
-                                * (t82
-                                    * (t32 * (-t136 - k[16] * (t82 * (t32 * t60)))
-                                        - k[13] * (t65 + t67)
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))));
-        let t138 = s.thdd[2] * t3;
-        let t139 = s.thdd[1] * t6;
-        let t140 = s.thdd[0] * t1;
-        let t141 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[2] * t92) + t77) * t91
-            + T::from_f64(2.0) * t106 * t99
-            + (T::from_f64(2.0) * (k[0] * (t139 - s.thd[1] * t118) + t77) * t117
-                + T::from_f64(2.0) * t131 * t125
+                                + k[14] * (t86 * (t36 * (t0 * t63))))
+                            + (t137 * k[17] + k[13] * t83
+                                + k[16] * (t86 * (t36 * (t68 * t63)))))));
+        let t140 = k[13] * t107;
+        let t141 = T::from_f64(2.0) * t108 * t95 + T::from_f64(2.0) * t98 * t103
+            + T::from_f64(0.5) * t109 - T::from_f64(0.5) * (t106 - t111)
+            + (T::from_f64(2.0) * t133 * t121 + T::from_f64(2.0) * t124 * t129
+                + T::from_f64(0.5) * t134 - T::from_f64(0.5) * t136
+                + (k[30] * (t88 - t114 - t112) + k[28] * t107
+                    + t86
+                        * (t140
+                            + t36
+                                * (t86
+                                    * (t36 * (-t140 - k[16] * (t86 * (t36 * t64)))
+                                        - k[13] * (t69 + t71)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t73))))));
+        let t142 = s.thdd[2] * t3;
+        let t143 = s.thdd[1] * t6;
+        let t144 = s.thdd[0] * t1;
+        let t145 = T::from_f64(2.0) * (k[0] * (t142 - s.thd[2] * t96) + t81) * t95
+            + T::from_f64(2.0) * t110 * t103
+            + (T::from_f64(2.0) * (k[0] * (t143 - s.thd[1] * t122) + t81) * t121
+                + T::from_f64(2.0) * t135 * t129
                 + (k[31]
-                    + k[32] * (t2 * t83 - t138 + t5 * t109 - t139 + t0 * t134 - t140)
-                    + k[28] * t77
-                    + t82
+                    + k[32] * (t2 * t87 - t142 + t5 * t113 - t143 + t0 * t138 - t144)
+                    + k[28] * t81
+                    + t86
                         * (s.thd[0]
-                            * (k[14] * (t82 * (t32 * (t1 * t59)))
+                            * (k[14] * (t86 * (t36 * (t1 * t63)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t140 * k[17] + k[13] * t77
-                                + k[16] * (t82 * (t32 * (t59 * t66)))))));
-        let t142 = k[33] * t79;
-        let t143 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t144 = T::from_f64(0.25) * t32;
-        let t145 = T::from_f64(0.8660254037844386) * t86;
-        let t146 = t143 - t32 * (t144 + t145);
-        if !(t146 != T::zero()) {
+                            + (t144 * k[17] + k[13] * t81
+                                + k[16] * (t86 * (t36 * (t63 * t70)))))));
+        let t146 = k[33] * t83;
+        let t147 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t148 = T::from_f64(0.25) * t36;
+        let t149 = T::from_f64(0.8660254037844386) * t90;
+        let t150 = t147 - t36 * (t148 + t149);
+        if !(t150 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t147 = T::from_f64(1.0) / t146;
-        let t148 = k[37] * t86;
-        let t149 = k[29] * t32;
-        let t150 = k[36] * t86;
-        let t151 = t5 * t59;
-        let t152 = k[29] * t103;
-        let t153 = k[26] * t79;
-        let t154 = t143 + t32 * (t145 - t144);
-        if !(t154 != T::zero()) {
+        let t151 = T::from_f64(1.0) / t150;
+        let t152 = k[37] * t90;
+        let t153 = k[29] * t36;
+        let t154 = k[36] * t90;
+        let t155 = t5 * t63;
+        let t156 = k[29] * t107;
+        let t157 = k[26] * t83;
+        let t158 = t147 + t36 * (t149 - t148);
+        if !(t158 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t155 = T::from_f64(1.0) / t154;
-        let t156 = t2 * t59;
-        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
-            + t82
-                * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
-                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t43 * (t63 * t135 + t40 * t137 + t36 * t141)
+        let t159 = T::from_f64(1.0) / t158;
+        let t160 = t2 * t63;
+        let out_tau1 = t1 * t82 + (s.thdd[0] * k[10] + k[7] * t84)
+            + t86
+                * (t63 * (t36 * (t86 * (s.thd[0] * k[15] + k[14] * t73)))
+                    + (s.thdd[0] * k[18] + k[17] * (t84 + t1 * t81)))
+            + t47 * (t67 * t139 + t44 * t141 + t40 * t145)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t142 + k[34] * t103) + (s.thdd[1] * k[35] + t6 * t78)
-            + t147
-                * (t147
-                    * (t64
+        let out_tau2 = t5 * (t146 + k[34] * t107) + (s.thdd[1] * k[35] + t6 * t82)
+            + t151
+                * (t151
+                    * (t68
                         * (t5
-                            * (t64 * (k[41] * t32 + k[38] * t86)
-                                + t59 * (k[42] * t32 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t32 + t148)
-                                + t6 * (t66 * (t149 + t150))))
-                        + t59
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
-                    + (t5 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
-            + t50 * (t61 * t135 - t38 * t137 + t33 * t141)
+                            * (t68 * (k[41] * t36 + k[38] * t90)
+                                + t63 * (k[42] * t36 + k[39] * t90))
+                            + (s.thd[1] * (k[40] * t36 + t152)
+                                + t6 * (t70 * (t153 + t154))))
+                        + t63
+                            * (t36 * (s.thd[1] * k[43] + k[44] * t155 + k[26] * t75)
+                                + t90 * (s.thd[1] * k[40] + k[45] * t155 + k[29] * t75)))
+                    + (t5 * (t156 - t157) + (s.thdd[1] * k[18] + k[17] * (t6 * t81))))
+            + t54 * (t65 * t139 - t42 * t141 + t37 * t145)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t142 + k[47] * t103) + (s.thdd[2] * k[35] + t3 * t78)
-            + t155
-                * (t155
-                    * (t64
+        let out_tau3 = t2 * (t146 + k[47] * t107) + (s.thdd[2] * k[35] + t3 * t82)
+            + t159
+                * (t159
+                    * (t68
                         * (t2
-                            * (t64 * (k[44] * t32 + k[38] * t86)
-                                + t59 * (k[42] * t32 + k[48] * t86))
-                            + (s.thd[2] * (t148 + k[49] * t32)
-                                + t3 * (t66 * (t150 - t149))))
-                        + t59
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t156 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t156 - k[29] * t75)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t153 + t152)))
-            + t57 * (t39 * t137 - t62 * t135 + t35 * t141)
+                            * (t68 * (k[44] * t36 + k[38] * t90)
+                                + t63 * (k[42] * t36 + k[48] * t90))
+                            + (s.thd[2] * (t152 + k[49] * t36)
+                                + t3 * (t70 * (t154 - t153))))
+                        + t63
+                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t79)
+                                + t90 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t79)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t81) - t2 * (t157 + t156)))
+            + t61 * (t43 * t141 - t66 * t139 + t39 * t145)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -1063,296 +1068,300 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t14 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t10 * t14 + t4 * t15;
+        let t14 = t13 * t13;
+        let t15 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t10 * t15 + t4 * t16;
         let t18 = t9 - t7;
-        let t22 = t15 * t12 - t18 * t14;
-        let t26 = t16 * t16 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t13;
-        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
-        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
-        let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t23 = t17 * (t18 * t20 - t12 * t19);
-        let t24 = t16 * t21 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t19 = t16 * t12 - t18 * t15;
+        let t20 = t17 * t17 + t19 * t19 + t14;
+        let t21 = t18 * t18 + t10 * t10 + t16 * t16;
+        let t22 = t12 * t12 + t4 * t4 + t15 * t15;
+        let t23 = t4 * t21 + t10 * t22;
+        let t24 = t18 * t22 - t12 * t21;
+        let t25 = -t23;
+        let t26 = t19 * t25 - t17 * t24;
+        let t27 = t14 * (t20 * k[53] - (t23 * t23 + t24 * t24)) - t26 * t26;
         let out_fk_disc = t27;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t14 * t20;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t30 = T::from_f64(0.5) / t13;
+        let t28 = t27.sqrt();
+        let t33 = t30 * t28;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t32 = t23 - t22 * t30;
-        let t81 = k[11] - t32 * t32;
-        let out_passive1 = t81;
+        let t32 = t24 * t30;
+        let t31 = t25 * t30;
+        let t34 = (t17 * t31 + t19 * t32 + t33) * (T::from_f64(1.0) / t20);
+        let t36 = t32 - t19 * t34;
+        let t85 = k[11] - t36 * t36;
+        let out_passive1 = t85;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t31 = t16 * t30;
-        let t34 = t21 - t31;
-        let t46 = t34 - t18;
-        let t45 = t32 - t10;
-        let t113 = T::from_f64(0.5) * t45;
-        let t157 = T::from_f64(-0.8660254037844386) * t46 - t113;
-        let out_passive2 = k[11] - t157 * t157;
+        let t35 = t17 * t34;
+        let t38 = t31 - t35;
+        let t50 = t38 - t18;
+        let t49 = t36 - t10;
+        let t117 = T::from_f64(0.5) * t49;
+        let t161 = T::from_f64(-0.8660254037844386) * t50 - t117;
+        let out_passive2 = k[11] - t161 * t161;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t52 = t34 - t12;
-        let t53 = t4 + t32;
-        let t87 = T::from_f64(0.5) * t53;
-        let t158 = T::from_f64(0.8660254037844386) * t52 - t87;
-        let out_passive3 = k[11] - t158 * t158;
+        let t56 = t38 - t12;
+        let t57 = t4 + t36;
+        let t91 = T::from_f64(0.5) * t57;
+        let t162 = T::from_f64(0.8660254037844386) * t56 - t91;
+        let out_passive3 = k[11] - t162 * t162;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t29 = t28 * (T::from_f64(1.0) / t27);
-        let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t35 = t18 * t32 - t10 * t34;
-        let t36 = t13 - t33 - t35;
-        let t37 = t13 * t30;
-        let t38 = t12 * t37 + t14 * t34;
-        let t39 = t15 * t34 + t18 * t37;
-        let t40 = t22 + t38 - t39;
-        let t41 = t0 * t34 - t1 * t37;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t44 = s.thd[0] * t43;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t37 + t15;
-        let t49 = t5 * t47 - t6 * t48;
-        let t50 = t49 * t42;
-        let t51 = s.thd[1] * t50;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t37 + t14;
-        let t56 = t2 * t54 - t3 * t55;
-        let t57 = t56 * t42;
-        let t58 = s.thd[2] * t57;
-        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
-        let t60 = t59 * t59;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t1 * t66 + t0 * t64;
-        let t70 = t68
+        let t29 = t28 * (T::from_f64(1.0) / t27) * (t13 + t13);
+        let t37 = t4 * (t35 - t31) - t12 * t36;
+        let t39 = t18 * t36 - t10 * t38;
+        let t40 = t13 - t37 - t39;
+        let t41 = t13 * t34;
+        let t42 = t12 * t41 + t15 * t38;
+        let t43 = t16 * t38 + t18 * t41;
+        let t44 = t19 + t42 - t43;
+        let t45 = t0 * t38 - t1 * t41;
+        let t46 = k[0] * t29;
+        let t47 = t45 * t46;
+        let t48 = s.thd[0] * t47;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t41 + t16;
+        let t53 = t5 * t51 - t6 * t52;
+        let t54 = t53 * t46;
+        let t55 = s.thd[1] * t54;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t41 + t15;
+        let t60 = t2 * t58 - t3 * t59;
+        let t61 = t60 * t46;
+        let t62 = s.thd[2] * t61;
+        let t63 = t44 * t48 - t42 * t55 + t43 * t62;
+        let t64 = t63 * t63;
+        let t65 = t15 * t36 - t4 * t41;
+        let t66 = t10 * t41 + t16 * t36;
+        let t67 = t17 - t65 + t66;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t40 * t48 + t37 * t55 + t39 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t1 * t70 + t0 * t68;
+        let t74 = t72
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
-                    + s.thdd[0] * t41);
-        let t71 = t6 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t59;
-        let t73 = T::from_f64(0.5) * t64;
-        let t74 = t68
+                    * (T::from_f64(2.0) * t73 + s.thd[0] * (k[0] + t1 * t38 + t0 * t41))
+                    + s.thdd[0] * t45);
+        let t75 = t6 * t70;
+        let t76 = T::from_f64(0.8660254037844386) * t63;
+        let t77 = T::from_f64(0.5) * t68;
+        let t78 = t72
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t71 + t5 * (t72 - t73))
-                        + s.thd[1] * (k[0] + t6 * t47 + t5 * t48)) + s.thdd[1] * t49);
-        let t75 = t3 * t66;
-        let t76 = t68
+                    * (T::from_f64(2.0) * (t75 + t5 * (t76 - t77))
+                        + s.thd[1] * (k[0] + t6 * t51 + t5 * t52)) + s.thdd[1] * t53);
+        let t79 = t3 * t70;
+        let t80 = t72
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t75 - t2 * (t73 + t72))
-                        + s.thd[2] * (k[0] + t3 * t54 + t2 * t55)) + s.thdd[2] * t56);
-        let t77 = t29 * (t36 * t70 + t33 * t74 + t35 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
-        let t80 = t0 * t79;
-        let t82 = T::from_f64(1.0) / t81;
-        let t83 = s.thd[2] * s.thd[2];
-        let t84 = s.thdd[2] * t2 + t3 * t83;
-        let t85 = t79 - k[25] * t84;
-        let t86 = k[51] + t8 + t34;
-        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
-        let t89 = k[11] - t88 * t88;
-        if !(t89 != T::zero()) {
+                    * (T::from_f64(2.0) * (t79 - t2 * (t77 + t76))
+                        + s.thd[2] * (k[0] + t3 * t58 + t2 * t59)) + s.thdd[2] * t60);
+        let t81 = t29 * (t40 * t74 + t37 * t78 + t39 * t80);
+        let t82 = k[7] * t81 - k[8];
+        let t83 = t29 * (t67 * t74 + t65 * t78 - t66 * t80);
+        let t84 = t0 * t83;
+        let t86 = T::from_f64(1.0) / t85;
+        let t87 = s.thd[2] * s.thd[2];
+        let t88 = s.thdd[2] * t2 + t3 * t87;
+        let t89 = t83 - k[25] * t88;
+        let t90 = k[51] + t8 + t38;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t93 = k[11] - t92 * t92;
+        if !(t93 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = k[12] * t90;
-        let t92 = s.thd[2] * t2;
-        let t93 = t64 - t92 * k[25];
-        let t94 = t59 - t92 * k[23];
-        let t95 = T::from_f64(0.8660254037844386) * t93 - T::from_f64(0.5) * t94;
-        let t96 = T::from_f64(2.0) * t88;
-        let t97 = t90 * t90;
-        let t98 = t95 * t96 * t97;
-        let t99 = k[12] * t98;
-        let t100 = t88 * t95;
-        let t101 = k[12] * (T::from_f64(2.0) * (t90 * t100));
-        let t102 = t95 * (t90 * t101);
-        let t103 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
-        let t104 = t103 - t84 * k[23];
-        let t105 = t102
-            + t88
-                * (t98 * t101
-                    + t90
+        let t94 = T::from_f64(1.0) / t93;
+        let t95 = k[12] * t94;
+        let t96 = s.thd[2] * t2;
+        let t97 = t68 - t96 * k[25];
+        let t98 = t63 - t96 * k[23];
+        let t99 = T::from_f64(0.8660254037844386) * t97 - T::from_f64(0.5) * t98;
+        let t100 = T::from_f64(2.0) * t92;
+        let t101 = t94 * t94;
+        let t102 = t99 * t100 * t101;
+        let t103 = k[12] * t102;
+        let t104 = t92 * t99;
+        let t105 = k[12] * (T::from_f64(2.0) * (t94 * t104));
+        let t106 = t99 * (t94 * t105);
+        let t107 = t29 * (t44 * t74 - t42 * t78 + t43 * t80);
+        let t108 = t107 - t88 * k[23];
+        let t109 = t106
+            + t92
+                * (t102 * t105
+                    + t94
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t100 * t98
-                                    + t90
-                                        * (t95 * t95
-                                            + t88
-                                                * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t104))))));
-        let t106 = k[0] * (s.thd[2] * t3) + t66;
-        let t107 = t96
-            * (t97 * (k[12] * (t93 * t93 + t94 * t94 + t106 * t106) - t100 * t101));
-        let t108 = s.thdd[1] * t5;
-        let t109 = s.thd[1] * s.thd[1];
-        let t110 = t6 * t109;
-        let t111 = t108 + t110;
-        let t112 = t79 - k[25] * t111;
-        let t114 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t113;
-        let t115 = k[11] - t114 * t114;
-        if !(t115 != T::zero()) {
+                                * (t104 * t102
+                                    + t94
+                                        * (t99 * t99
+                                            + t92
+                                                * (T::from_f64(0.8660254037844386) * t89
+                                                    - T::from_f64(0.5) * t108))))));
+        let t110 = k[0] * (s.thd[2] * t3) + t70;
+        let t111 = t100
+            * (t101 * (k[12] * (t97 * t97 + t98 * t98 + t110 * t110) - t104 * t105));
+        let t112 = s.thdd[1] * t5;
+        let t113 = s.thd[1] * s.thd[1];
+        let t114 = t6 * t113;
+        let t115 = t112 + t114;
+        let t116 = t83 - k[25] * t115;
+        let t118 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t117;
+        let t119 = k[11] - t118 * t118;
+        if !(t119 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t116 = T::from_f64(1.0) / t115;
-        let t117 = k[12] * t116;
-        let t118 = s.thd[1] * t5;
-        let t119 = t64 - t118 * k[25];
-        let t120 = t118 * k[23] + t59;
-        let t121 = T::from_f64(-0.8660254037844386) * t119 - T::from_f64(0.5) * t120;
-        let t122 = T::from_f64(2.0) * t114;
-        let t123 = t116 * t116;
-        let t124 = t121 * t122 * t123;
-        let t125 = k[12] * t124;
-        let t126 = t114 * t121;
-        let t127 = k[12] * (T::from_f64(2.0) * (t116 * t126));
-        let t128 = t121 * (t116 * t127);
-        let t129 = k[23] * t111 + t103;
-        let t130 = t128
-            + t114
-                * (t124 * t127
-                    + t116
+        let t120 = T::from_f64(1.0) / t119;
+        let t121 = k[12] * t120;
+        let t122 = s.thd[1] * t5;
+        let t123 = t68 - t122 * k[25];
+        let t124 = t122 * k[23] + t63;
+        let t125 = T::from_f64(-0.8660254037844386) * t123 - T::from_f64(0.5) * t124;
+        let t126 = T::from_f64(2.0) * t118;
+        let t127 = t120 * t120;
+        let t128 = t125 * t126 * t127;
+        let t129 = k[12] * t128;
+        let t130 = t118 * t125;
+        let t131 = k[12] * (T::from_f64(2.0) * (t120 * t130));
+        let t132 = t125 * (t120 * t131);
+        let t133 = k[23] * t115 + t107;
+        let t134 = t132
+            + t118
+                * (t128 * t131
+                    + t120
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t126 * t124
-                                    + t116
-                                        * (t121 * t121
-                                            + t114
-                                                * (T::from_f64(-0.8660254037844386) * t112
-                                                    - T::from_f64(0.5) * t129))))));
-        let t131 = k[0] * (s.thd[1] * t6) + t66;
-        let t132 = t128
-            - t122
-                * (t123
-                    * (k[12] * (t119 * t119 + t120 * t120 + t131 * t131) - t126 * t127));
-        let t133 = s.thdd[0] * t0;
-        let t134 = s.thd[0] * s.thd[0];
-        let t135 = T::from_f64(2.0) * t85 * t91 + T::from_f64(2.0) * t93 * t99
-            - T::from_f64(0.8660254037844386) * t105
-            - T::from_f64(0.8660254037844386) * (t107 - t102)
-            + (T::from_f64(2.0) * t112 * t117 + T::from_f64(2.0) * t119 * t125
-                + T::from_f64(0.8660254037844386) * t130
-                - T::from_f64(0.8660254037844386) * t132
-                + (k[9] * (t133 + t1 * t134)
-                    + (k[27] * (t108 + (t84 + t110)) + k[28] * t79)
-                    + t82
+                                * (t130 * t128
+                                    + t120
+                                        * (t125 * t125
+                                            + t118
+                                                * (T::from_f64(-0.8660254037844386) * t116
+                                                    - T::from_f64(0.5) * t133))))));
+        let t135 = k[0] * (s.thd[1] * t6) + t70;
+        let t136 = t132
+            - t126
+                * (t127
+                    * (k[12] * (t123 * t123 + t124 * t124 + t135 * t135) - t130 * t131));
+        let t137 = s.thdd[0] * t0;
+        let t138 = s.thd[0] * s.thd[0];
+        let t139 = T::from_f64(2.0) * t89 * t95 + T::from_f64(2.0) * t97 * t103
+            - T::from_f64(0.8660254037844386) * t109
+            - T::from_f64(0.8660254037844386) * (t111 - t106)
+            + (T::from_f64(2.0) * t116 * t121 + T::from_f64(2.0) * t123 * t129
+                + T::from_f64(0.8660254037844386) * t134
+                - T::from_f64(0.8660254037844386) * t136
+                + (k[9] * (t137 + t1 * t138)
+                    + (k[27] * (t112 + (t88 + t114)) + k[28] * t83)
+                    + t86
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t82 * (t32 * (t0 * t59))))
-                            + (t133 * k[17] + k[13] * t79
-                                + k[16] * (t82 * (t32 * (t64 * t59)))))));
-        let t136 = k[13] * t103;
-        let t137 = T::from_f64(2.0) * t104 * t91 + T::from_f64(2.0) * t94 * t99
-            + T::from_f64(0.5) * t105 - T::from_f64(0.5) * (t102 - t107)
-            + (T::from_f64(2.0) * t129 * t117 + T::from_f64(2.0) * t120 * t125
-                + T::from_f64(0.5) * t130 - T::from_f64(0.5) * t132
-                + (k[30] * (t84 - t110 - t108) + k[28] * t103
-                    + t82
-                        * (t136
-                            + t32
-                                * (t82
-                                    * (t32 * (-t136 - k[16] * (t82 * (t32 * t60)))
-                                        - k[13] * (t65 + t67)
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))));
-        let t138 = s.thdd[2] * t3;
-        let t139 = s.thdd[1] * t6;
-        let t140 = s.thdd[0] * t1;
-        let t141 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[2] * t92) + t77) * t91
-            + T::from_f64(2.0) * t106 * t99
-            + (T::from_f64(2.0) * (k[0] * (t139 - s.thd[1] * t118) + t77) * t117
-                + T::from_f64(2.0) * t131 * t125
+                                + k[14] * (t86 * (t36 * (t0 * t63))))
+                            + (t137 * k[17] + k[13] * t83
+                                + k[16] * (t86 * (t36 * (t68 * t63)))))));
+        let t140 = k[13] * t107;
+        let t141 = T::from_f64(2.0) * t108 * t95 + T::from_f64(2.0) * t98 * t103
+            + T::from_f64(0.5) * t109 - T::from_f64(0.5) * (t106 - t111)
+            + (T::from_f64(2.0) * t133 * t121 + T::from_f64(2.0) * t124 * t129
+                + T::from_f64(0.5) * t134 - T::from_f64(0.5) * t136
+                + (k[30] * (t88 - t114 - t112) + k[28] * t107
+                    + t86
+                        * (t140
+                            + t36
+                                * (t86
+                                    * (t36 * (-t140 - k[16] * (t86 * (t36 * t64)))
+                                        - k[13] * (t69 + t71)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t73))))));
+        let t142 = s.thdd[2] * t3;
+        let t143 = s.thdd[1] * t6;
+        let t144 = s.thdd[0] * t1;
+        let t145 = T::from_f64(2.0) * (k[0] * (t142 - s.thd[2] * t96) + t81) * t95
+            + T::from_f64(2.0) * t110 * t103
+            + (T::from_f64(2.0) * (k[0] * (t143 - s.thd[1] * t122) + t81) * t121
+                + T::from_f64(2.0) * t135 * t129
                 + (k[31]
-                    + k[32] * (t2 * t83 - t138 + t5 * t109 - t139 + t0 * t134 - t140)
-                    + k[28] * t77
-                    + t82
+                    + k[32] * (t2 * t87 - t142 + t5 * t113 - t143 + t0 * t138 - t144)
+                    + k[28] * t81
+                    + t86
                         * (s.thd[0]
-                            * (k[14] * (t82 * (t32 * (t1 * t59)))
+                            * (k[14] * (t86 * (t36 * (t1 * t63)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t140 * k[17] + k[13] * t77
-                                + k[16] * (t82 * (t32 * (t59 * t66)))))));
-        let t142 = k[33] * t79;
-        let t143 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t144 = T::from_f64(0.25) * t32;
-        let t145 = T::from_f64(0.8660254037844386) * t86;
-        let t146 = t143 - t32 * (t144 + t145);
-        if !(t146 != T::zero()) {
+                            + (t144 * k[17] + k[13] * t81
+                                + k[16] * (t86 * (t36 * (t63 * t70)))))));
+        let t146 = k[33] * t83;
+        let t147 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t148 = T::from_f64(0.25) * t36;
+        let t149 = T::from_f64(0.8660254037844386) * t90;
+        let t150 = t147 - t36 * (t148 + t149);
+        if !(t150 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t147 = T::from_f64(1.0) / t146;
-        let t148 = k[37] * t86;
-        let t149 = k[29] * t32;
-        let t150 = k[36] * t86;
-        let t151 = t5 * t59;
-        let t152 = k[29] * t103;
-        let t153 = k[26] * t79;
-        let t154 = t143 + t32 * (t145 - t144);
-        if !(t154 != T::zero()) {
+        let t151 = T::from_f64(1.0) / t150;
+        let t152 = k[37] * t90;
+        let t153 = k[29] * t36;
+        let t154 = k[36] * t90;
+        let t155 = t5 * t63;
+        let t156 = k[29] * t107;
+        let t157 = k[26] * t83;
+        let t158 = t147 + t36 * (t149 - t148);
+        if !(t158 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t155 = T::from_f64(1.0) / t154;
-        let t156 = t2 * t59;
-        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
-            + t82
-                * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
-                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t43 * (t63 * t135 + t40 * t137 + t36 * t141)
+        let t159 = T::from_f64(1.0) / t158;
+        let t160 = t2 * t63;
+        let out_tau1 = t1 * t82 + (s.thdd[0] * k[10] + k[7] * t84)
+            + t86
+                * (t63 * (t36 * (t86 * (s.thd[0] * k[15] + k[14] * t73)))
+                    + (s.thdd[0] * k[18] + k[17] * (t84 + t1 * t81)))
+            + t47 * (t67 * t139 + t44 * t141 + t40 * t145)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t142 + k[34] * t103) + (s.thdd[1] * k[35] + t6 * t78)
-            + t147
-                * (t147
-                    * (t64
+        let out_tau2 = t5 * (t146 + k[34] * t107) + (s.thdd[1] * k[35] + t6 * t82)
+            + t151
+                * (t151
+                    * (t68
                         * (t5
-                            * (t64 * (k[41] * t32 + k[38] * t86)
-                                + t59 * (k[42] * t32 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t32 + t148)
-                                + t6 * (t66 * (t149 + t150))))
-                        + t59
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
-                    + (t5 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
-            + t50 * (t61 * t135 - t38 * t137 + t33 * t141)
+                            * (t68 * (k[41] * t36 + k[38] * t90)
+                                + t63 * (k[42] * t36 + k[39] * t90))
+                            + (s.thd[1] * (k[40] * t36 + t152)
+                                + t6 * (t70 * (t153 + t154))))
+                        + t63
+                            * (t36 * (s.thd[1] * k[43] + k[44] * t155 + k[26] * t75)
+                                + t90 * (s.thd[1] * k[40] + k[45] * t155 + k[29] * t75)))
+                    + (t5 * (t156 - t157) + (s.thdd[1] * k[18] + k[17] * (t6 * t81))))
+            + t54 * (t65 * t139 - t42 * t141 + t37 * t145)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t142 + k[47] * t103) + (s.thdd[2] * k[35] + t3 * t78)
-            + t155
-                * (t155
-                    * (t64
+        let out_tau3 = t2 * (t146 + k[47] * t107) + (s.thdd[2] * k[35] + t3 * t82)
+            + t159
+                * (t159
+                    * (t68
                         * (t2
-                            * (t64 * (k[44] * t32 + k[38] * t86)
-                                + t59 * (k[42] * t32 + k[48] * t86))
-                            + (s.thd[2] * (t148 + k[49] * t32)
-                                + t3 * (t66 * (t150 - t149))))
-                        + t59
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t156 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t156 - k[29] * t75)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t153 + t152)))
-            + t57 * (t39 * t137 - t62 * t135 + t35 * t141)
+                            * (t68 * (k[44] * t36 + k[38] * t90)
+                                + t63 * (k[42] * t36 + k[48] * t90))
+                            + (s.thd[2] * (t152 + k[49] * t36)
+                                + t3 * (t70 * (t154 - t153))))
+                        + t63
+                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t79)
+                                + t90 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t79)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t81) - t2 * (t157 + t156)))
+            + t61 * (t43 * t141 - t66 * t139 + t39 * t145)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -1360,9 +1369,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t86, t32, k[54] * t0 - t37],
-                xd: [t64, t59, t66],
-                xdd: [t79, t103, t77],
+                x: [t90, t36, k[55] * t0 - t41],
+                xd: [t68, t63, t70],
+                xdd: [t83, t107, t81],
             },
         ))
     }
@@ -1400,297 +1409,301 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t14 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t10 * t14 + t4 * t15;
+        let t14 = t13 * t13;
+        let t15 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t10 * t15 + t4 * t16;
         let t18 = t9 - t7;
-        let t22 = t15 * t12 - t18 * t14;
-        let t26 = t16 * t16 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t13;
-        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
-        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
-        let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t23 = t17 * (t18 * t20 - t12 * t19);
-        let t24 = t16 * t21 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t19 = t16 * t12 - t18 * t15;
+        let t20 = t17 * t17 + t19 * t19 + t14;
+        let t21 = t18 * t18 + t10 * t10 + t16 * t16;
+        let t22 = t12 * t12 + t4 * t4 + t15 * t15;
+        let t23 = t4 * t21 + t10 * t22;
+        let t24 = t18 * t22 - t12 * t21;
+        let t25 = -t23;
+        let t26 = t19 * t25 - t17 * t24;
+        let t27 = t14 * (t20 * k[53] - (t23 * t23 + t24 * t24)) - t26 * t26;
         let out_fk_disc = t27;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t14 * t20;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t30 = T::from_f64(0.5) / t13;
+        let t28 = t27.sqrt();
+        let t33 = t30 * t28;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t32 = t23 - t22 * t30;
-        let t81 = k[11] - t32 * t32;
-        let out_passive1 = t81;
+        let t32 = t24 * t30;
+        let t31 = t25 * t30;
+        let t34 = (t17 * t31 + t19 * t32 + t33) * (T::from_f64(1.0) / t20);
+        let t36 = t32 - t19 * t34;
+        let t85 = k[11] - t36 * t36;
+        let out_passive1 = t85;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t31 = t16 * t30;
-        let t34 = t21 - t31;
-        let t46 = t34 - t18;
-        let t45 = t32 - t10;
-        let t113 = T::from_f64(0.5) * t45;
-        let t157 = T::from_f64(-0.8660254037844386) * t46 - t113;
-        let out_passive2 = k[11] - t157 * t157;
+        let t35 = t17 * t34;
+        let t38 = t31 - t35;
+        let t50 = t38 - t18;
+        let t49 = t36 - t10;
+        let t117 = T::from_f64(0.5) * t49;
+        let t161 = T::from_f64(-0.8660254037844386) * t50 - t117;
+        let out_passive2 = k[11] - t161 * t161;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t52 = t34 - t12;
-        let t53 = t4 + t32;
-        let t87 = T::from_f64(0.5) * t53;
-        let t158 = T::from_f64(0.8660254037844386) * t52 - t87;
-        let out_passive3 = k[11] - t158 * t158;
+        let t56 = t38 - t12;
+        let t57 = t4 + t36;
+        let t91 = T::from_f64(0.5) * t57;
+        let t162 = T::from_f64(0.8660254037844386) * t56 - t91;
+        let out_passive3 = k[11] - t162 * t162;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t29 = t28 * (T::from_f64(1.0) / t27);
-        let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t35 = t18 * t32 - t10 * t34;
-        let t36 = t13 - t33 - t35;
-        let t37 = t13 * t30;
-        let t38 = t12 * t37 + t14 * t34;
-        let t39 = t15 * t34 + t18 * t37;
-        let t40 = t22 + t38 - t39;
-        let t41 = t0 * t34 - t1 * t37;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t44 = s.thd[0] * t43;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t37 + t15;
-        let t49 = t5 * t47 - t6 * t48;
-        let t50 = t49 * t42;
-        let t51 = s.thd[1] * t50;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t37 + t14;
-        let t56 = t2 * t54 - t3 * t55;
-        let t57 = t56 * t42;
-        let t58 = s.thd[2] * t57;
-        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
-        let t60 = t59 * t59;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t1 * t66 + t0 * t64;
-        let t70 = t68
+        let t29 = t28 * (T::from_f64(1.0) / t27) * (t13 + t13);
+        let t37 = t4 * (t35 - t31) - t12 * t36;
+        let t39 = t18 * t36 - t10 * t38;
+        let t40 = t13 - t37 - t39;
+        let t41 = t13 * t34;
+        let t42 = t12 * t41 + t15 * t38;
+        let t43 = t16 * t38 + t18 * t41;
+        let t44 = t19 + t42 - t43;
+        let t45 = t0 * t38 - t1 * t41;
+        let t46 = k[0] * t29;
+        let t47 = t45 * t46;
+        let t48 = s.thd[0] * t47;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t41 + t16;
+        let t53 = t5 * t51 - t6 * t52;
+        let t54 = t53 * t46;
+        let t55 = s.thd[1] * t54;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t41 + t15;
+        let t60 = t2 * t58 - t3 * t59;
+        let t61 = t60 * t46;
+        let t62 = s.thd[2] * t61;
+        let t63 = t44 * t48 - t42 * t55 + t43 * t62;
+        let t64 = t63 * t63;
+        let t65 = t15 * t36 - t4 * t41;
+        let t66 = t10 * t41 + t16 * t36;
+        let t67 = t17 - t65 + t66;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t40 * t48 + t37 * t55 + t39 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t1 * t70 + t0 * t68;
+        let t74 = t72
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
-                    + s.thdd[0] * t41);
-        let t71 = t6 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t59;
-        let t73 = T::from_f64(0.5) * t64;
-        let t74 = t68
+                    * (T::from_f64(2.0) * t73 + s.thd[0] * (k[0] + t1 * t38 + t0 * t41))
+                    + s.thdd[0] * t45);
+        let t75 = t6 * t70;
+        let t76 = T::from_f64(0.8660254037844386) * t63;
+        let t77 = T::from_f64(0.5) * t68;
+        let t78 = t72
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t71 + t5 * (t72 - t73))
-                        + s.thd[1] * (k[0] + t6 * t47 + t5 * t48)) + s.thdd[1] * t49);
-        let t75 = t3 * t66;
-        let t76 = t68
+                    * (T::from_f64(2.0) * (t75 + t5 * (t76 - t77))
+                        + s.thd[1] * (k[0] + t6 * t51 + t5 * t52)) + s.thdd[1] * t53);
+        let t79 = t3 * t70;
+        let t80 = t72
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t75 - t2 * (t73 + t72))
-                        + s.thd[2] * (k[0] + t3 * t54 + t2 * t55)) + s.thdd[2] * t56);
-        let t77 = t29 * (t36 * t70 + t33 * t74 + t35 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
-        let t80 = t0 * t79;
-        let t82 = T::from_f64(1.0) / t81;
-        let t83 = s.thd[2] * s.thd[2];
-        let t84 = s.thdd[2] * t2 + t3 * t83;
-        let t85 = t79 - k[25] * t84;
-        let t86 = k[51] + t8 + t34;
-        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
-        let t89 = k[11] - t88 * t88;
-        if !(t89 != T::zero()) {
+                    * (T::from_f64(2.0) * (t79 - t2 * (t77 + t76))
+                        + s.thd[2] * (k[0] + t3 * t58 + t2 * t59)) + s.thdd[2] * t60);
+        let t81 = t29 * (t40 * t74 + t37 * t78 + t39 * t80);
+        let t82 = k[7] * t81 - k[8];
+        let t83 = t29 * (t67 * t74 + t65 * t78 - t66 * t80);
+        let t84 = t0 * t83;
+        let t86 = T::from_f64(1.0) / t85;
+        let t87 = s.thd[2] * s.thd[2];
+        let t88 = s.thdd[2] * t2 + t3 * t87;
+        let t89 = t83 - k[25] * t88;
+        let t90 = k[51] + t8 + t38;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t93 = k[11] - t92 * t92;
+        if !(t93 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = k[12] * t90;
-        let t92 = s.thd[2] * t2;
-        let t93 = t64 - t92 * k[25];
-        let t94 = t59 - t92 * k[23];
-        let t95 = T::from_f64(0.8660254037844386) * t93 - T::from_f64(0.5) * t94;
-        let t96 = T::from_f64(2.0) * t88;
-        let t97 = t90 * t90;
-        let t98 = t95 * t96 * t97;
-        let t99 = k[12] * t98;
-        let t100 = t88 * t95;
-        let t101 = k[12] * (T::from_f64(2.0) * (t90 * t100));
-        let t102 = t95 * (t90 * t101);
-        let t103 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
-        let t104 = t103 - t84 * k[23];
-        let t105 = t102
-            + t88
-                * (t98 * t101
-                    + t90
+        let t94 = T::from_f64(1.0) / t93;
+        let t95 = k[12] * t94;
+        let t96 = s.thd[2] * t2;
+        let t97 = t68 - t96 * k[25];
+        let t98 = t63 - t96 * k[23];
+        let t99 = T::from_f64(0.8660254037844386) * t97 - T::from_f64(0.5) * t98;
+        let t100 = T::from_f64(2.0) * t92;
+        let t101 = t94 * t94;
+        let t102 = t99 * t100 * t101;
+        let t103 = k[12] * t102;
+        let t104 = t92 * t99;
+        let t105 = k[12] * (T::from_f64(2.0) * (t94 * t104));
+        let t106 = t99 * (t94 * t105);
+        let t107 = t29 * (t44 * t74 - t42 * t78 + t43 * t80);
+        let t108 = t107 - t88 * k[23];
+        let t109 = t106
+            + t92
+                * (t102 * t105
+                    + t94
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t100 * t98
-                                    + t90
-                                        * (t95 * t95
-                                            + t88
-                                                * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t104))))));
-        let t106 = k[0] * (s.thd[2] * t3) + t66;
-        let t107 = t96
-            * (t97 * (k[12] * (t93 * t93 + t94 * t94 + t106 * t106) - t100 * t101));
-        let t108 = s.thdd[1] * t5;
-        let t109 = s.thd[1] * s.thd[1];
-        let t110 = t6 * t109;
-        let t111 = t108 + t110;
-        let t112 = t79 - k[25] * t111;
-        let t114 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t113;
-        let t115 = k[11] - t114 * t114;
-        if !(t115 != T::zero()) {
+                                * (t104 * t102
+                                    + t94
+                                        * (t99 * t99
+                                            + t92
+                                                * (T::from_f64(0.8660254037844386) * t89
+                                                    - T::from_f64(0.5) * t108))))));
+        let t110 = k[0] * (s.thd[2] * t3) + t70;
+        let t111 = t100
+            * (t101 * (k[12] * (t97 * t97 + t98 * t98 + t110 * t110) - t104 * t105));
+        let t112 = s.thdd[1] * t5;
+        let t113 = s.thd[1] * s.thd[1];
+        let t114 = t6 * t113;
+        let t115 = t112 + t114;
+        let t116 = t83 - k[25] * t115;
+        let t118 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t117;
+        let t119 = k[11] - t118 * t118;
+        if !(t119 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t116 = T::from_f64(1.0) / t115;
-        let t117 = k[12] * t116;
-        let t118 = s.thd[1] * t5;
-        let t119 = t64 - t118 * k[25];
-        let t120 = t118 * k[23] + t59;
-        let t121 = T::from_f64(-0.8660254037844386) * t119 - T::from_f64(0.5) * t120;
-        let t122 = T::from_f64(2.0) * t114;
-        let t123 = t116 * t116;
-        let t124 = t121 * t122 * t123;
-        let t125 = k[12] * t124;
-        let t126 = t114 * t121;
-        let t127 = k[12] * (T::from_f64(2.0) * (t116 * t126));
-        let t128 = t121 * (t116 * t127);
-        let t129 = k[23] * t111 + t103;
-        let t130 = t128
-            + t114
-                * (t124 * t127
-                    + t116
+        let t120 = T::from_f64(1.0) / t119;
+        let t121 = k[12] * t120;
+        let t122 = s.thd[1] * t5;
+        let t123 = t68 - t122 * k[25];
+        let t124 = t122 * k[23] + t63;
+        let t125 = T::from_f64(-0.8660254037844386) * t123 - T::from_f64(0.5) * t124;
+        let t126 = T::from_f64(2.0) * t118;
+        let t127 = t120 * t120;
+        let t128 = t125 * t126 * t127;
+        let t129 = k[12] * t128;
+        let t130 = t118 * t125;
+        let t131 = k[12] * (T::from_f64(2.0) * (t120 * t130));
+        let t132 = t125 * (t120 * t131);
+        let t133 = k[23] * t115 + t107;
+        let t134 = t132
+            + t118
+                * (t128 * t131
+                    + t120
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t126 * t124
-                                    + t116
-                                        * (t121 * t121
-                                            + t114
-                                                * (T::from_f64(-0.8660254037844386) * t112
-                                                    - T::from_f64(0.5) * t129))))));
-        let t131 = k[0] * (s.thd[1] * t6) + t66;
-        let t132 = t128
-            - t122
-                * (t123
-                    * (k[12] * (t119 * t119 + t120 * t120 + t131 * t131) - t126 * t127));
-        let t133 = s.thdd[0] * t0;
-        let t134 = s.thd[0] * s.thd[0];
-        let t135 = T::from_f64(2.0) * t85 * t91 + T::from_f64(2.0) * t93 * t99
-            - T::from_f64(0.8660254037844386) * t105
-            - T::from_f64(0.8660254037844386) * (t107 - t102)
-            + (T::from_f64(2.0) * t112 * t117 + T::from_f64(2.0) * t119 * t125
-                + T::from_f64(0.8660254037844386) * t130
-                - T::from_f64(0.8660254037844386) * t132
-                + (k[9] * (t133 + t1 * t134)
-                    + (k[27] * (t108 + (t84 + t110)) + k[28] * t79)
-                    + t82
+                                * (t130 * t128
+                                    + t120
+                                        * (t125 * t125
+                                            + t118
+                                                * (T::from_f64(-0.8660254037844386) * t116
+                                                    - T::from_f64(0.5) * t133))))));
+        let t135 = k[0] * (s.thd[1] * t6) + t70;
+        let t136 = t132
+            - t126
+                * (t127
+                    * (k[12] * (t123 * t123 + t124 * t124 + t135 * t135) - t130 * t131));
+        let t137 = s.thdd[0] * t0;
+        let t138 = s.thd[0] * s.thd[0];
+        let t139 = T::from_f64(2.0) * t89 * t95 + T::from_f64(2.0) * t97 * t103
+            - T::from_f64(0.8660254037844386) * t109
+            - T::from_f64(0.8660254037844386) * (t111 - t106)
+            + (T::from_f64(2.0) * t116 * t121 + T::from_f64(2.0) * t123 * t129
+                + T::from_f64(0.8660254037844386) * t134
+                - T::from_f64(0.8660254037844386) * t136
+                + (k[9] * (t137 + t1 * t138)
+                    + (k[27] * (t112 + (t88 + t114)) + k[28] * t83)
+                    + t86
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t82 * (t32 * (t0 * t59))))
-                            + (t133 * k[17] + k[13] * t79
-                                + k[16] * (t82 * (t32 * (t64 * t59))))))) - h_ext[0];
-        let t136 = k[13] * t103;
-        let t137 = T::from_f64(2.0) * t104 * t91 + T::from_f64(2.0) * t94 * t99
-            + T::from_f64(0.5) * t105 - T::from_f64(0.5) * (t102 - t107)
-            + (T::from_f64(2.0) * t129 * t117 + T::from_f64(2.0) * t120 * t125
-                + T::from_f64(0.5) * t130 - T::from_f64(0.5) * t132
-                + (k[30] * (t84 - t110 - t108) + k[28] * t103
-                    + t82
-                        * (t136
-                            + t32
-                                * (t82
-                                    * (t32 * (-t136 - k[16] * (t82 * (t32 * t60)))
-                                        - k[13] * (t65 + t67)
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))))
+                                + k[14] * (t86 * (t36 * (t0 * t63))))
+                            + (t137 * k[17] + k[13] * t83
+                                + k[16] * (t86 * (t36 * (t68 * t63))))))) - h_ext[0];
+        let t140 = k[13] * t107;
+        let t141 = T::from_f64(2.0) * t108 * t95 + T::from_f64(2.0) * t98 * t103
+            + T::from_f64(0.5) * t109 - T::from_f64(0.5) * (t106 - t111)
+            + (T::from_f64(2.0) * t133 * t121 + T::from_f64(2.0) * t124 * t129
+                + T::from_f64(0.5) * t134 - T::from_f64(0.5) * t136
+                + (k[30] * (t88 - t114 - t112) + k[28] * t107
+                    + t86
+                        * (t140
+                            + t36
+                                * (t86
+                                    * (t36 * (-t140 - k[16] * (t86 * (t36 * t64)))
+                                        - k[13] * (t69 + t71)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t73))))))
             - h_ext[1];
-        let t138 = s.thdd[2] * t3;
-        let t139 = s.thdd[1] * t6;
-        let t140 = s.thdd[0] * t1;
-        let t141 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[2] * t92) + t77) * t91
-            + T::from_f64(2.0) * t106 * t99
-            + (T::from_f64(2.0) * (k[0] * (t139 - s.thd[1] * t118) + t77) * t117
-                + T::from_f64(2.0) * t131 * t125
+        let t142 = s.thdd[2] * t3;
+        let t143 = s.thdd[1] * t6;
+        let t144 = s.thdd[0] * t1;
+        let t145 = T::from_f64(2.0) * (k[0] * (t142 - s.thd[2] * t96) + t81) * t95
+            + T::from_f64(2.0) * t110 * t103
+            + (T::from_f64(2.0) * (k[0] * (t143 - s.thd[1] * t122) + t81) * t121
+                + T::from_f64(2.0) * t135 * t129
                 + (k[31]
-                    + k[32] * (t2 * t83 - t138 + t5 * t109 - t139 + t0 * t134 - t140)
-                    + k[28] * t77
-                    + t82
+                    + k[32] * (t2 * t87 - t142 + t5 * t113 - t143 + t0 * t138 - t144)
+                    + k[28] * t81
+                    + t86
                         * (s.thd[0]
-                            * (k[14] * (t82 * (t32 * (t1 * t59)))
+                            * (k[14] * (t86 * (t36 * (t1 * t63)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t140 * k[17] + k[13] * t77
-                                + k[16] * (t82 * (t32 * (t59 * t66))))))) - h_ext[2];
-        let t142 = k[33] * t79;
-        let t143 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t144 = T::from_f64(0.25) * t32;
-        let t145 = T::from_f64(0.8660254037844386) * t86;
-        let t146 = t143 - t32 * (t144 + t145);
-        if !(t146 != T::zero()) {
+                            + (t144 * k[17] + k[13] * t81
+                                + k[16] * (t86 * (t36 * (t63 * t70))))))) - h_ext[2];
+        let t146 = k[33] * t83;
+        let t147 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t148 = T::from_f64(0.25) * t36;
+        let t149 = T::from_f64(0.8660254037844386) * t90;
+        let t150 = t147 - t36 * (t148 + t149);
+        if !(t150 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t147 = T::from_f64(1.0) / t146;
-        let t148 = k[37] * t86;
-        let t149 = k[29] * t32;
-        let t150 = k[36] * t86;
-        let t151 = t5 * t59;
-        let t152 = k[29] * t103;
-        let t153 = k[26] * t79;
-        let t154 = t143 + t32 * (t145 - t144);
-        if !(t154 != T::zero()) {
+        let t151 = T::from_f64(1.0) / t150;
+        let t152 = k[37] * t90;
+        let t153 = k[29] * t36;
+        let t154 = k[36] * t90;
+        let t155 = t5 * t63;
+        let t156 = k[29] * t107;
+        let t157 = k[26] * t83;
+        let t158 = t147 + t36 * (t149 - t148);
+        if !(t158 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t155 = T::from_f64(1.0) / t154;
-        let t156 = t2 * t59;
-        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
-            + t82
-                * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
-                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t43 * (t63 * t135 + t40 * t137 + t36 * t141)
+        let t159 = T::from_f64(1.0) / t158;
+        let t160 = t2 * t63;
+        let out_tau1 = t1 * t82 + (s.thdd[0] * k[10] + k[7] * t84)
+            + t86
+                * (t63 * (t36 * (t86 * (s.thd[0] * k[15] + k[14] * t73)))
+                    + (s.thdd[0] * k[18] + k[17] * (t84 + t1 * t81)))
+            + t47 * (t67 * t139 + t44 * t141 + t40 * t145)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t142 + k[34] * t103) + (s.thdd[1] * k[35] + t6 * t78)
-            + t147
-                * (t147
-                    * (t64
+        let out_tau2 = t5 * (t146 + k[34] * t107) + (s.thdd[1] * k[35] + t6 * t82)
+            + t151
+                * (t151
+                    * (t68
                         * (t5
-                            * (t64 * (k[41] * t32 + k[38] * t86)
-                                + t59 * (k[42] * t32 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t32 + t148)
-                                + t6 * (t66 * (t149 + t150))))
-                        + t59
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
-                    + (t5 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
-            + t50 * (t61 * t135 - t38 * t137 + t33 * t141)
+                            * (t68 * (k[41] * t36 + k[38] * t90)
+                                + t63 * (k[42] * t36 + k[39] * t90))
+                            + (s.thd[1] * (k[40] * t36 + t152)
+                                + t6 * (t70 * (t153 + t154))))
+                        + t63
+                            * (t36 * (s.thd[1] * k[43] + k[44] * t155 + k[26] * t75)
+                                + t90 * (s.thd[1] * k[40] + k[45] * t155 + k[29] * t75)))
+                    + (t5 * (t156 - t157) + (s.thdd[1] * k[18] + k[17] * (t6 * t81))))
+            + t54 * (t65 * t139 - t42 * t141 + t37 * t145)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t142 + k[47] * t103) + (s.thdd[2] * k[35] + t3 * t78)
-            + t155
-                * (t155
-                    * (t64
+        let out_tau3 = t2 * (t146 + k[47] * t107) + (s.thdd[2] * k[35] + t3 * t82)
+            + t159
+                * (t159
+                    * (t68
                         * (t2
-                            * (t64 * (k[44] * t32 + k[38] * t86)
-                                + t59 * (k[42] * t32 + k[48] * t86))
-                            + (s.thd[2] * (t148 + k[49] * t32)
-                                + t3 * (t66 * (t150 - t149))))
-                        + t59
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t156 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t156 - k[29] * t75)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t153 + t152)))
-            + t57 * (t39 * t137 - t62 * t135 + t35 * t141)
+                            * (t68 * (k[44] * t36 + k[38] * t90)
+                                + t63 * (k[42] * t36 + k[48] * t90))
+                            + (s.thd[2] * (t152 + k[49] * t36)
+                                + t3 * (t70 * (t154 - t153))))
+                        + t63
+                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t79)
+                                + t90 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t79)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t81) - t2 * (t157 + t156)))
+            + t61 * (t43 * t141 - t66 * t139 + t39 * t145)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -1731,297 +1744,301 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t14 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t10 * t14 + t4 * t15;
+        let t14 = t13 * t13;
+        let t15 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t10 * t15 + t4 * t16;
         let t18 = t9 - t7;
-        let t22 = t15 * t12 - t18 * t14;
-        let t26 = t16 * t16 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t13;
-        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
-        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
-        let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t23 = t17 * (t18 * t20 - t12 * t19);
-        let t24 = t16 * t21 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t19 = t16 * t12 - t18 * t15;
+        let t20 = t17 * t17 + t19 * t19 + t14;
+        let t21 = t18 * t18 + t10 * t10 + t16 * t16;
+        let t22 = t12 * t12 + t4 * t4 + t15 * t15;
+        let t23 = t4 * t21 + t10 * t22;
+        let t24 = t18 * t22 - t12 * t21;
+        let t25 = -t23;
+        let t26 = t19 * t25 - t17 * t24;
+        let t27 = t14 * (t20 * k[53] - (t23 * t23 + t24 * t24)) - t26 * t26;
         let out_fk_disc = t27;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t14 * t20;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t30 = T::from_f64(0.5) / t13;
+        let t28 = t27.sqrt();
+        let t33 = t30 * t28;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t32 = t23 - t22 * t30;
-        let t81 = k[11] - t32 * t32;
-        let out_passive1 = t81;
+        let t32 = t24 * t30;
+        let t31 = t25 * t30;
+        let t34 = (t17 * t31 + t19 * t32 + t33) * (T::from_f64(1.0) / t20);
+        let t36 = t32 - t19 * t34;
+        let t85 = k[11] - t36 * t36;
+        let out_passive1 = t85;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t31 = t16 * t30;
-        let t34 = t21 - t31;
-        let t46 = t34 - t18;
-        let t45 = t32 - t10;
-        let t113 = T::from_f64(0.5) * t45;
-        let t157 = T::from_f64(-0.8660254037844386) * t46 - t113;
-        let out_passive2 = k[11] - t157 * t157;
+        let t35 = t17 * t34;
+        let t38 = t31 - t35;
+        let t50 = t38 - t18;
+        let t49 = t36 - t10;
+        let t117 = T::from_f64(0.5) * t49;
+        let t161 = T::from_f64(-0.8660254037844386) * t50 - t117;
+        let out_passive2 = k[11] - t161 * t161;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t52 = t34 - t12;
-        let t53 = t4 + t32;
-        let t87 = T::from_f64(0.5) * t53;
-        let t158 = T::from_f64(0.8660254037844386) * t52 - t87;
-        let out_passive3 = k[11] - t158 * t158;
+        let t56 = t38 - t12;
+        let t57 = t4 + t36;
+        let t91 = T::from_f64(0.5) * t57;
+        let t162 = T::from_f64(0.8660254037844386) * t56 - t91;
+        let out_passive3 = k[11] - t162 * t162;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t29 = t28 * (T::from_f64(1.0) / t27);
-        let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t35 = t18 * t32 - t10 * t34;
-        let t36 = t13 - t33 - t35;
-        let t37 = t13 * t30;
-        let t38 = t12 * t37 + t14 * t34;
-        let t39 = t15 * t34 + t18 * t37;
-        let t40 = t22 + t38 - t39;
-        let t41 = t0 * t34 - t1 * t37;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t44 = s.thd[0] * t43;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t37 + t15;
-        let t49 = t5 * t47 - t6 * t48;
-        let t50 = t49 * t42;
-        let t51 = s.thd[1] * t50;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t37 + t14;
-        let t56 = t2 * t54 - t3 * t55;
-        let t57 = t56 * t42;
-        let t58 = s.thd[2] * t57;
-        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
-        let t60 = t59 * t59;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t1 * t66 + t0 * t64;
-        let t70 = t68
+        let t29 = t28 * (T::from_f64(1.0) / t27) * (t13 + t13);
+        let t37 = t4 * (t35 - t31) - t12 * t36;
+        let t39 = t18 * t36 - t10 * t38;
+        let t40 = t13 - t37 - t39;
+        let t41 = t13 * t34;
+        let t42 = t12 * t41 + t15 * t38;
+        let t43 = t16 * t38 + t18 * t41;
+        let t44 = t19 + t42 - t43;
+        let t45 = t0 * t38 - t1 * t41;
+        let t46 = k[0] * t29;
+        let t47 = t45 * t46;
+        let t48 = s.thd[0] * t47;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t41 + t16;
+        let t53 = t5 * t51 - t6 * t52;
+        let t54 = t53 * t46;
+        let t55 = s.thd[1] * t54;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t41 + t15;
+        let t60 = t2 * t58 - t3 * t59;
+        let t61 = t60 * t46;
+        let t62 = s.thd[2] * t61;
+        let t63 = t44 * t48 - t42 * t55 + t43 * t62;
+        let t64 = t63 * t63;
+        let t65 = t15 * t36 - t4 * t41;
+        let t66 = t10 * t41 + t16 * t36;
+        let t67 = t17 - t65 + t66;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t40 * t48 + t37 * t55 + t39 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t1 * t70 + t0 * t68;
+        let t74 = t72
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t1 * t34 + t0 * t37))
-                    + s.thdd[0] * t41);
-        let t71 = t6 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t59;
-        let t73 = T::from_f64(0.5) * t64;
-        let t74 = t68
+                    * (T::from_f64(2.0) * t73 + s.thd[0] * (k[0] + t1 * t38 + t0 * t41))
+                    + s.thdd[0] * t45);
+        let t75 = t6 * t70;
+        let t76 = T::from_f64(0.8660254037844386) * t63;
+        let t77 = T::from_f64(0.5) * t68;
+        let t78 = t72
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t71 + t5 * (t72 - t73))
-                        + s.thd[1] * (k[0] + t6 * t47 + t5 * t48)) + s.thdd[1] * t49);
-        let t75 = t3 * t66;
-        let t76 = t68
+                    * (T::from_f64(2.0) * (t75 + t5 * (t76 - t77))
+                        + s.thd[1] * (k[0] + t6 * t51 + t5 * t52)) + s.thdd[1] * t53);
+        let t79 = t3 * t70;
+        let t80 = t72
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t75 - t2 * (t73 + t72))
-                        + s.thd[2] * (k[0] + t3 * t54 + t2 * t55)) + s.thdd[2] * t56);
-        let t77 = t29 * (t36 * t70 + t33 * t74 + t35 * t76);
-        let t78 = k[7] * t77 - k[8];
-        let t79 = t29 * (t63 * t70 + t61 * t74 - t62 * t76);
-        let t80 = t0 * t79;
-        let t82 = T::from_f64(1.0) / t81;
-        let t83 = s.thd[2] * s.thd[2];
-        let t84 = s.thdd[2] * t2 + t3 * t83;
-        let t85 = t79 - k[25] * t84;
-        let t86 = k[51] + t8 + t34;
-        let t88 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t86) - t87;
-        let t89 = k[11] - t88 * t88;
-        if !(t89 != T::zero()) {
+                    * (T::from_f64(2.0) * (t79 - t2 * (t77 + t76))
+                        + s.thd[2] * (k[0] + t3 * t58 + t2 * t59)) + s.thdd[2] * t60);
+        let t81 = t29 * (t40 * t74 + t37 * t78 + t39 * t80);
+        let t82 = k[7] * t81 - k[8];
+        let t83 = t29 * (t67 * t74 + t65 * t78 - t66 * t80);
+        let t84 = t0 * t83;
+        let t86 = T::from_f64(1.0) / t85;
+        let t87 = s.thd[2] * s.thd[2];
+        let t88 = s.thdd[2] * t2 + t3 * t87;
+        let t89 = t83 - k[25] * t88;
+        let t90 = k[51] + t8 + t38;
+        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
+        let t93 = k[11] - t92 * t92;
+        if !(t93 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t90 = T::from_f64(1.0) / t89;
-        let t91 = k[12] * t90;
-        let t92 = s.thd[2] * t2;
-        let t93 = t64 - t92 * k[25];
-        let t94 = t59 - t92 * k[23];
-        let t95 = T::from_f64(0.8660254037844386) * t93 - T::from_f64(0.5) * t94;
-        let t96 = T::from_f64(2.0) * t88;
-        let t97 = t90 * t90;
-        let t98 = t95 * t96 * t97;
-        let t99 = k[12] * t98;
-        let t100 = t88 * t95;
-        let t101 = k[12] * (T::from_f64(2.0) * (t90 * t100));
-        let t102 = t95 * (t90 * t101);
-        let t103 = t29 * (t40 * t70 - t38 * t74 + t39 * t76);
-        let t104 = t103 - t84 * k[23];
-        let t105 = t102
-            + t88
-                * (t98 * t101
-                    + t90
+        let t94 = T::from_f64(1.0) / t93;
+        let t95 = k[12] * t94;
+        let t96 = s.thd[2] * t2;
+        let t97 = t68 - t96 * k[25];
+        let t98 = t63 - t96 * k[23];
+        let t99 = T::from_f64(0.8660254037844386) * t97 - T::from_f64(0.5) * t98;
+        let t100 = T::from_f64(2.0) * t92;
+        let t101 = t94 * t94;
+        let t102 = t99 * t100 * t101;
+        let t103 = k[12] * t102;
+        let t104 = t92 * t99;
+        let t105 = k[12] * (T::from_f64(2.0) * (t94 * t104));
+        let t106 = t99 * (t94 * t105);
+        let t107 = t29 * (t44 * t74 - t42 * t78 + t43 * t80);
+        let t108 = t107 - t88 * k[23];
+        let t109 = t106
+            + t92
+                * (t102 * t105
+                    + t94
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t100 * t98
-                                    + t90
-                                        * (t95 * t95
-                                            + t88
-                                                * (T::from_f64(0.8660254037844386) * t85
-                                                    - T::from_f64(0.5) * t104))))));
-        let t106 = k[0] * (s.thd[2] * t3) + t66;
-        let t107 = t96
-            * (t97 * (k[12] * (t93 * t93 + t94 * t94 + t106 * t106) - t100 * t101));
-        let t108 = s.thdd[1] * t5;
-        let t109 = s.thd[1] * s.thd[1];
-        let t110 = t6 * t109;
-        let t111 = t108 + t110;
-        let t112 = t79 - k[25] * t111;
-        let t114 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t86) - t113;
-        let t115 = k[11] - t114 * t114;
-        if !(t115 != T::zero()) {
+                                * (t104 * t102
+                                    + t94
+                                        * (t99 * t99
+                                            + t92
+                                                * (T::from_f64(0.8660254037844386) * t89
+                                                    - T::from_f64(0.5) * t108))))));
+        let t110 = k[0] * (s.thd[2] * t3) + t70;
+        let t111 = t100
+            * (t101 * (k[12] * (t97 * t97 + t98 * t98 + t110 * t110) - t104 * t105));
+        let t112 = s.thdd[1] * t5;
+        let t113 = s.thd[1] * s.thd[1];
+        let t114 = t6 * t113;
+        let t115 = t112 + t114;
+        let t116 = t83 - k[25] * t115;
+        let t118 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t117;
+        let t119 = k[11] - t118 * t118;
+        if !(t119 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t116 = T::from_f64(1.0) / t115;
-        let t117 = k[12] * t116;
-        let t118 = s.thd[1] * t5;
-        let t119 = t64 - t118 * k[25];
-        let t120 = t118 * k[23] + t59;
-        let t121 = T::from_f64(-0.8660254037844386) * t119 - T::from_f64(0.5) * t120;
-        let t122 = T::from_f64(2.0) * t114;
-        let t123 = t116 * t116;
-        let t124 = t121 * t122 * t123;
-        let t125 = k[12] * t124;
-        let t126 = t114 * t121;
-        let t127 = k[12] * (T::from_f64(2.0) * (t116 * t126));
-        let t128 = t121 * (t116 * t127);
-        let t129 = k[23] * t111 + t103;
-        let t130 = t128
-            + t114
-                * (t124 * t127
-                    + t116
+        let t120 = T::from_f64(1.0) / t119;
+        let t121 = k[12] * t120;
+        let t122 = s.thd[1] * t5;
+        let t123 = t68 - t122 * k[25];
+        let t124 = t122 * k[23] + t63;
+        let t125 = T::from_f64(-0.8660254037844386) * t123 - T::from_f64(0.5) * t124;
+        let t126 = T::from_f64(2.0) * t118;
+        let t127 = t120 * t120;
+        let t128 = t125 * t126 * t127;
+        let t129 = k[12] * t128;
+        let t130 = t118 * t125;
+        let t131 = k[12] * (T::from_f64(2.0) * (t120 * t130));
+        let t132 = t125 * (t120 * t131);
+        let t133 = k[23] * t115 + t107;
+        let t134 = t132
+            + t118
+                * (t128 * t131
+                    + t120
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t126 * t124
-                                    + t116
-                                        * (t121 * t121
-                                            + t114
-                                                * (T::from_f64(-0.8660254037844386) * t112
-                                                    - T::from_f64(0.5) * t129))))));
-        let t131 = k[0] * (s.thd[1] * t6) + t66;
-        let t132 = t128
-            - t122
-                * (t123
-                    * (k[12] * (t119 * t119 + t120 * t120 + t131 * t131) - t126 * t127));
-        let t133 = s.thdd[0] * t0;
-        let t134 = s.thd[0] * s.thd[0];
-        let t135 = T::from_f64(2.0) * t85 * t91 + T::from_f64(2.0) * t93 * t99
-            - T::from_f64(0.8660254037844386) * t105
-            - T::from_f64(0.8660254037844386) * (t107 - t102)
-            + (T::from_f64(2.0) * t112 * t117 + T::from_f64(2.0) * t119 * t125
-                + T::from_f64(0.8660254037844386) * t130
-                - T::from_f64(0.8660254037844386) * t132
-                + (k[9] * (t133 + t1 * t134)
-                    + (k[27] * (t108 + (t84 + t110)) + k[28] * t79)
-                    + t82
+                                * (t130 * t128
+                                    + t120
+                                        * (t125 * t125
+                                            + t118
+                                                * (T::from_f64(-0.8660254037844386) * t116
+                                                    - T::from_f64(0.5) * t133))))));
+        let t135 = k[0] * (s.thd[1] * t6) + t70;
+        let t136 = t132
+            - t126
+                * (t127
+                    * (k[12] * (t123 * t123 + t124 * t124 + t135 * t135) - t130 * t131));
+        let t137 = s.thdd[0] * t0;
+        let t138 = s.thd[0] * s.thd[0];
+        let t139 = T::from_f64(2.0) * t89 * t95 + T::from_f64(2.0) * t97 * t103
+            - T::from_f64(0.8660254037844386) * t109
+            - T::from_f64(0.8660254037844386) * (t111 - t106)
+            + (T::from_f64(2.0) * t116 * t121 + T::from_f64(2.0) * t123 * t129
+                + T::from_f64(0.8660254037844386) * t134
+                - T::from_f64(0.8660254037844386) * t136
+                + (k[9] * (t137 + t1 * t138)
+                    + (k[27] * (t112 + (t88 + t114)) + k[28] * t83)
+                    + t86
                         * (s.thd[0]
                             * (s.thd[0] * t1 * k[17]
-                                + k[14] * (t82 * (t32 * (t0 * t59))))
-                            + (t133 * k[17] + k[13] * t79
-                                + k[16] * (t82 * (t32 * (t64 * t59))))))) - h_ext[0];
-        let t136 = k[13] * t103;
-        let t137 = T::from_f64(2.0) * t104 * t91 + T::from_f64(2.0) * t94 * t99
-            + T::from_f64(0.5) * t105 - T::from_f64(0.5) * (t102 - t107)
-            + (T::from_f64(2.0) * t129 * t117 + T::from_f64(2.0) * t120 * t125
-                + T::from_f64(0.5) * t130 - T::from_f64(0.5) * t132
-                + (k[30] * (t84 - t110 - t108) + k[28] * t103
-                    + t82
-                        * (t136
-                            + t32
-                                * (t82
-                                    * (t32 * (-t136 - k[16] * (t82 * (t32 * t60)))
-                                        - k[13] * (t65 + t67)
-                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t69))))))
+                                + k[14] * (t86 * (t36 * (t0 * t63))))
+                            + (t137 * k[17] + k[13] * t83
+                                + k[16] * (t86 * (t36 * (t68 * t63))))))) - h_ext[0];
+        let t140 = k[13] * t107;
+        let t141 = T::from_f64(2.0) * t108 * t95 + T::from_f64(2.0) * t98 * t103
+            + T::from_f64(0.5) * t109 - T::from_f64(0.5) * (t106 - t111)
+            + (T::from_f64(2.0) * t133 * t121 + T::from_f64(2.0) * t124 * t129
+                + T::from_f64(0.5) * t134 - T::from_f64(0.5) * t136
+                + (k[30] * (t88 - t114 - t112) + k[28] * t107
+                    + t86
+                        * (t140
+                            + t36
+                                * (t86
+                                    * (t36 * (-t140 - k[16] * (t86 * (t36 * t64)))
+                                        - k[13] * (t69 + t71)
+                                        - s.thd[0] * (s.thd[0] * k[18] + k[14] * t73))))))
             - h_ext[1];
-        let t138 = s.thdd[2] * t3;
-        let t139 = s.thdd[1] * t6;
-        let t140 = s.thdd[0] * t1;
-        let t141 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[2] * t92) + t77) * t91
-            + T::from_f64(2.0) * t106 * t99
-            + (T::from_f64(2.0) * (k[0] * (t139 - s.thd[1] * t118) + t77) * t117
-                + T::from_f64(2.0) * t131 * t125
+        let t142 = s.thdd[2] * t3;
+        let t143 = s.thdd[1] * t6;
+        let t144 = s.thdd[0] * t1;
+        let t145 = T::from_f64(2.0) * (k[0] * (t142 - s.thd[2] * t96) + t81) * t95
+            + T::from_f64(2.0) * t110 * t103
+            + (T::from_f64(2.0) * (k[0] * (t143 - s.thd[1] * t122) + t81) * t121
+                + T::from_f64(2.0) * t135 * t129
                 + (k[31]
-                    + k[32] * (t2 * t83 - t138 + t5 * t109 - t139 + t0 * t134 - t140)
-                    + k[28] * t77
-                    + t82
+                    + k[32] * (t2 * t87 - t142 + t5 * t113 - t143 + t0 * t138 - t144)
+                    + k[28] * t81
+                    + t86
                         * (s.thd[0]
-                            * (k[14] * (t82 * (t32 * (t1 * t59)))
+                            * (k[14] * (t86 * (t36 * (t1 * t63)))
                                 - s.thd[0] * t0 * k[17])
-                            + (t140 * k[17] + k[13] * t77
-                                + k[16] * (t82 * (t32 * (t59 * t66))))))) - h_ext[2];
-        let t142 = k[33] * t79;
-        let t143 = k[11] - T::from_f64(0.7499999999999999) * (t86 * t86);
-        let t144 = T::from_f64(0.25) * t32;
-        let t145 = T::from_f64(0.8660254037844386) * t86;
-        let t146 = t143 - t32 * (t144 + t145);
-        if !(t146 != T::zero()) {
+                            + (t144 * k[17] + k[13] * t81
+                                + k[16] * (t86 * (t36 * (t63 * t70))))))) - h_ext[2];
+        let t146 = k[33] * t83;
+        let t147 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
+        let t148 = T::from_f64(0.25) * t36;
+        let t149 = T::from_f64(0.8660254037844386) * t90;
+        let t150 = t147 - t36 * (t148 + t149);
+        if !(t150 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t147 = T::from_f64(1.0) / t146;
-        let t148 = k[37] * t86;
-        let t149 = k[29] * t32;
-        let t150 = k[36] * t86;
-        let t151 = t5 * t59;
-        let t152 = k[29] * t103;
-        let t153 = k[26] * t79;
-        let t154 = t143 + t32 * (t145 - t144);
-        if !(t154 != T::zero()) {
+        let t151 = T::from_f64(1.0) / t150;
+        let t152 = k[37] * t90;
+        let t153 = k[29] * t36;
+        let t154 = k[36] * t90;
+        let t155 = t5 * t63;
+        let t156 = k[29] * t107;
+        let t157 = k[26] * t83;
+        let t158 = t147 + t36 * (t149 - t148);
+        if !(t158 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t155 = T::from_f64(1.0) / t154;
-        let t156 = t2 * t59;
-        let out_tau1 = t1 * t78 + (s.thdd[0] * k[10] + k[7] * t80)
-            + t82
-                * (t59 * (t32 * (t82 * (s.thd[0] * k[15] + k[14] * t69)))
-                    + (s.thdd[0] * k[18] + k[17] * (t80 + t1 * t77)))
-            + t43 * (t63 * t135 + t40 * t137 + t36 * t141)
+        let t159 = T::from_f64(1.0) / t158;
+        let t160 = t2 * t63;
+        let out_tau1 = t1 * t82 + (s.thdd[0] * k[10] + k[7] * t84)
+            + t86
+                * (t63 * (t36 * (t86 * (s.thd[0] * k[15] + k[14] * t73)))
+                    + (s.thdd[0] * k[18] + k[17] * (t84 + t1 * t81)))
+            + t47 * (t67 * t139 + t44 * t141 + t40 * t145)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = t5 * (t142 + k[34] * t103) + (s.thdd[1] * k[35] + t6 * t78)
-            + t147
-                * (t147
-                    * (t64
+        let out_tau2 = t5 * (t146 + k[34] * t107) + (s.thdd[1] * k[35] + t6 * t82)
+            + t151
+                * (t151
+                    * (t68
                         * (t5
-                            * (t64 * (k[41] * t32 + k[38] * t86)
-                                + t59 * (k[42] * t32 + k[39] * t86))
-                            + (s.thd[1] * (k[40] * t32 + t148)
-                                + t6 * (t66 * (t149 + t150))))
-                        + t59
-                            * (t32 * (s.thd[1] * k[43] + k[44] * t151 + k[26] * t71)
-                                + t86 * (s.thd[1] * k[40] + k[45] * t151 + k[29] * t71)))
-                    + (t5 * (t152 - t153) + (s.thdd[1] * k[18] + k[17] * (t6 * t77))))
-            + t50 * (t61 * t135 - t38 * t137 + t33 * t141)
+                            * (t68 * (k[41] * t36 + k[38] * t90)
+                                + t63 * (k[42] * t36 + k[39] * t90))
+                            + (s.thd[1] * (k[40] * t36 + t152)
+                                + t6 * (t70 * (t153 + t154))))
+                        + t63
+                            * (t36 * (s.thd[1] * k[43] + k[44] * t155 + k[26] * t75)
+                                + t90 * (s.thd[1] * k[40] + k[45] * t155 + k[29] * t75)))
+                    + (t5 * (t156 - t157) + (s.thdd[1] * k[18] + k[17] * (t6 * t81))))
+            + t54 * (t65 * t139 - t42 * t141 + t37 * t145)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
-        let out_tau3 = t2 * (t142 + k[47] * t103) + (s.thdd[2] * k[35] + t3 * t78)
-            + t155
-                * (t155
-                    * (t64
+        let out_tau3 = t2 * (t146 + k[47] * t107) + (s.thdd[2] * k[35] + t3 * t82)
+            + t159
+                * (t159
+                    * (t68
                         * (t2
-                            * (t64 * (k[44] * t32 + k[38] * t86)
-                                + t59 * (k[42] * t32 + k[48] * t86))
-                            + (s.thd[2] * (t148 + k[49] * t32)
-                                + t3 * (t66 * (t150 - t149))))
-                        + t59
-                            * (t32 * (s.thd[2] * k[43] + k[41] * t156 + k[26] * t75)
-                                + t86 * (s.thd[2] * k[49] + k[45] * t156 - k[29] * t75)))
-                    + (s.thdd[2] * k[18] + k[17] * (t3 * t77) - t2 * (t153 + t152)))
-            + t57 * (t39 * t137 - t62 * t135 + t35 * t141)
+                            * (t68 * (k[44] * t36 + k[38] * t90)
+                                + t63 * (k[42] * t36 + k[48] * t90))
+                            + (s.thd[2] * (t152 + k[49] * t36)
+                                + t3 * (t70 * (t154 - t153))))
+                        + t63
+                            * (t36 * (s.thd[2] * k[43] + k[41] * t160 + k[26] * t79)
+                                + t90 * (s.thd[2] * k[49] + k[45] * t160 - k[29] * t79)))
+                    + (s.thdd[2] * k[18] + k[17] * (t3 * t81) - t2 * (t157 + t156)))
+            + t61 * (t43 * t141 - t66 * t139 + t39 * t145)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -2029,9 +2046,9 @@ impl<T: Real> PaperForm<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [t86, t32, k[54] * t0 - t37],
-                xd: [t64, t59, t66],
-                xdd: [t79, t103, t77],
+                x: [t90, t36, k[55] * t0 - t41],
+                xd: [t68, t63, t70],
+                xdd: [t83, t107, t81],
             },
         ))
     }
@@ -2058,7 +2075,7 @@ impl<T: Real> PaperForm<T> {
         let t3 = t2 * t2;
         let t4 = t1 + t3;
         let t6 = s.x[1] * s.x[1];
-        let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
+        let t7 = (k[56] + (t1 + (t6 + t3)) - k[11]) * k[57];
         let t9 = t4 - t7 * t7;
         let out_disc1 = t9;
         if !(out_disc1 >= self.tol[4]) {
@@ -2069,8 +2086,8 @@ impl<T: Real> PaperForm<T> {
         let t30 = t28 - t29 - k[51];
         let t31 = t1 + t30 * t30;
         let t33 = s.x[0] * (s.x[0] - k[19]);
-        let t34 = t1 + k[58];
-        let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
+        let t34 = t1 + k[59];
+        let t35 = (t33 + (s.x[1] * (s.x[1] + k[58]) + t34)) * k[57];
         let t36 = t31 - t35 * t35;
         let out_disc2 = t36;
         if !(out_disc2 >= self.tol[4]) {
@@ -2078,7 +2095,7 @@ impl<T: Real> PaperForm<T> {
         }
         let t40 = k[19] - t29 - t28;
         let t41 = t1 + t40 * t40;
-        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
+        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[58]))) * k[57];
         let t44 = t41 - t43 * t43;
         let out_disc3 = t44;
         if !(out_disc3 >= self.tol[4]) {
@@ -2390,7 +2407,7 @@ impl<T: Real> PaperForm<T> {
         let t3 = t2 * t2;
         let t4 = t1 + t3;
         let t6 = s.x[1] * s.x[1];
-        let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
+        let t7 = (k[56] + (t1 + (t6 + t3)) - k[11]) * k[57];
         let t9 = t4 - t7 * t7;
         let out_disc1 = t9;
         if !(out_disc1 >= self.tol[4]) {
@@ -2401,8 +2418,8 @@ impl<T: Real> PaperForm<T> {
         let t30 = t28 - t29 - k[51];
         let t31 = t1 + t30 * t30;
         let t33 = s.x[0] * (s.x[0] - k[19]);
-        let t34 = t1 + k[58];
-        let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
+        let t34 = t1 + k[59];
+        let t35 = (t33 + (s.x[1] * (s.x[1] + k[58]) + t34)) * k[57];
         let t36 = t31 - t35 * t35;
         let out_disc2 = t36;
         if !(out_disc2 >= self.tol[4]) {
@@ -2410,7 +2427,7 @@ impl<T: Real> PaperForm<T> {
         }
         let t40 = k[19] - t29 - t28;
         let t41 = t1 + t40 * t40;
-        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
+        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[58]))) * k[57];
         let t44 = t41 - t43 * t43;
         let out_disc3 = t44;
         if !(out_disc3 >= self.tol[4]) {
@@ -2731,7 +2748,7 @@ impl<T: Real> PaperForm<T> {
         let t3 = t2 * t2;
         let t4 = t1 + t3;
         let t6 = s.x[1] * s.x[1];
-        let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
+        let t7 = (k[56] + (t1 + (t6 + t3)) - k[11]) * k[57];
         let t9 = t4 - t7 * t7;
         let out_disc1 = t9;
         if !(out_disc1 >= self.tol[4]) {
@@ -2742,8 +2759,8 @@ impl<T: Real> PaperForm<T> {
         let t30 = t28 - t29 - k[51];
         let t31 = t1 + t30 * t30;
         let t33 = s.x[0] * (s.x[0] - k[19]);
-        let t34 = t1 + k[58];
-        let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
+        let t34 = t1 + k[59];
+        let t35 = (t33 + (s.x[1] * (s.x[1] + k[58]) + t34)) * k[57];
         let t36 = t31 - t35 * t35;
         let out_disc2 = t36;
         if !(out_disc2 >= self.tol[4]) {
@@ -2751,7 +2768,7 @@ impl<T: Real> PaperForm<T> {
         }
         let t40 = k[19] - t29 - t28;
         let t41 = t1 + t40 * t40;
-        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
+        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[58]))) * k[57];
         let t44 = t41 - t43 * t43;
         let out_disc3 = t44;
         if !(out_disc3 >= self.tol[4]) {
@@ -3065,7 +3082,7 @@ impl<T: Real> PaperForm<T> {
         let t3 = t2 * t2;
         let t4 = t1 + t3;
         let t6 = s.x[1] * s.x[1];
-        let t7 = (k[55] + (t1 + (t6 + t3)) - k[11]) * k[56];
+        let t7 = (k[56] + (t1 + (t6 + t3)) - k[11]) * k[57];
         let t9 = t4 - t7 * t7;
         let out_disc1 = t9;
         if !(out_disc1 >= self.tol[4]) {
@@ -3076,8 +3093,8 @@ impl<T: Real> PaperForm<T> {
         let t30 = t28 - t29 - k[51];
         let t31 = t1 + t30 * t30;
         let t33 = s.x[0] * (s.x[0] - k[19]);
-        let t34 = t1 + k[58];
-        let t35 = (t33 + (s.x[1] * (s.x[1] + k[57]) + t34)) * k[56];
+        let t34 = t1 + k[59];
+        let t35 = (t33 + (s.x[1] * (s.x[1] + k[58]) + t34)) * k[57];
         let t36 = t31 - t35 * t35;
         let out_disc2 = t36;
         if !(out_disc2 >= self.tol[4]) {
@@ -3085,7 +3102,7 @@ impl<T: Real> PaperForm<T> {
         }
         let t40 = k[19] - t29 - t28;
         let t41 = t1 + t40 * t40;
-        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[57]))) * k[56];
+        let t43 = (t33 + (t34 + s.x[1] * (s.x[1] - k[58]))) * k[57];
         let t44 = t41 - t43 * t43;
         let out_disc3 = t44;
         if !(out_disc3 >= self.tol[4]) {
@@ -3410,455 +3427,459 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t14 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t10 * t14 + t4 * t15;
+        let t14 = t13 * t13;
+        let t15 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t10 * t15 + t4 * t16;
         let t18 = t9 - t7;
-        let t22 = t15 * t12 - t18 * t14;
-        let t26 = t16 * t16 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t13;
-        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
-        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
-        let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t23 = t17 * (t18 * t20 - t12 * t19);
-        let t24 = t16 * t21 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t19 = t16 * t12 - t18 * t15;
+        let t20 = t17 * t17 + t19 * t19 + t14;
+        let t21 = t18 * t18 + t10 * t10 + t16 * t16;
+        let t22 = t12 * t12 + t4 * t4 + t15 * t15;
+        let t23 = t4 * t21 + t10 * t22;
+        let t24 = t18 * t22 - t12 * t21;
+        let t25 = -t23;
+        let t26 = t19 * t25 - t17 * t24;
+        let t27 = t14 * (t20 * k[53] - (t23 * t23 + t24 * t24)) - t26 * t26;
         let out_fk_disc = t27;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t14 * t20;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t30 = T::from_f64(0.5) / t13;
+        let t28 = t27.sqrt();
+        let t33 = t30 * t28;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t16 * t30;
-        let t34 = t21 - t31;
-        let t37 = t13 * t30;
-        let t41 = t0 * t34 - t1 * t37;
-        let t32 = t23 - t22 * t30;
-        let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t35 = t18 * t32 - t10 * t34;
-        let t36 = t13 - t33 - t35;
-        let t29 = t28 * (T::from_f64(1.0) / t27);
-        let t90 = k[51] + t8 + t34;
-        let t45 = t32 - t10;
-        let t115 = T::from_f64(0.5) * t45;
-        let t116 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t115;
-        let t118 = k[11] - t116 * t116;
-        if !(t118 != T::zero()) {
+        let t31 = t25 * t30;
+        let t32 = t24 * t30;
+        let t34 = (t17 * t31 + t19 * t32 + t33) * (T::from_f64(1.0) / t20);
+        let t35 = t17 * t34;
+        let t38 = t31 - t35;
+        let t41 = t13 * t34;
+        let t45 = t0 * t38 - t1 * t41;
+        let t36 = t32 - t19 * t34;
+        let t37 = t4 * (t35 - t31) - t12 * t36;
+        let t39 = t18 * t36 - t10 * t38;
+        let t40 = t13 - t37 - t39;
+        let t29 = t28 * (T::from_f64(1.0) / t27) * (t13 + t13);
+        let t94 = k[51] + t8 + t38;
+        let t49 = t36 - t10;
+        let t119 = T::from_f64(0.5) * t49;
+        let t120 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t94) - t119;
+        let t122 = k[11] - t120 * t120;
+        if !(t122 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t119 = T::from_f64(1.0) / t118;
-        let t123 = k[12] * t119;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t140 = t36 * t43;
-        let t141 = T::from_f64(2.0) * (t123 * t140);
-        let t84 = k[11] - t32 * t32;
-        if !(t84 != T::zero()) {
+        let t123 = T::from_f64(1.0) / t122;
+        let t127 = k[12] * t123;
+        let t46 = k[0] * t29;
+        let t47 = t45 * t46;
+        let t144 = t40 * t47;
+        let t145 = T::from_f64(2.0) * (t127 * t144);
+        let t88 = k[11] - t36 * t36;
+        if !(t88 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t85 = T::from_f64(1.0) / t84;
-        let t142 = k[17] * t85;
-        let t143 = t85 * t140;
-        let t53 = t4 + t32;
-        let t91 = T::from_f64(0.5) * t53;
-        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
-        let t94 = k[11] - t92 * t92;
-        if !(t94 != T::zero()) {
+        let t89 = T::from_f64(1.0) / t88;
+        let t146 = k[17] * t89;
+        let t147 = t89 * t144;
+        let t57 = t4 + t36;
+        let t95 = T::from_f64(0.5) * t57;
+        let t96 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t94) - t95;
+        let t98 = k[11] - t96 * t96;
+        if !(t98 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t95 = T::from_f64(1.0) / t94;
-        let t99 = k[12] * t95;
-        let t144 = T::from_f64(2.0) * (t99 * t140);
-        let t145 = t29
-            * (t141 + (t1 * t142 + k[13] * t143 + t1 * k[7] + k[28] * t140 + t144));
-        let t38 = t12 * t37 + t14 * t34;
-        let t39 = t15 * t34 + t18 * t37;
-        let t40 = t22 + t38 - t39;
-        let t146 = t40 * t43;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
-        let t147 = t63 * t43;
-        let t148 = T::from_f64(0.8660254037844386) * t147;
-        let t149 = T::from_f64(0.5) * t146;
-        let t150 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t148 + t149))))));
-        let t151 = T::from_f64(2.0) * (t123 * t146) - T::from_f64(0.5) * t150;
-        let t152 = t85 * t146;
-        let t153 = T::from_f64(2.0) * (t99 * t146);
-        let t154 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t149 - t148))))));
-        let t155 = T::from_f64(0.5) * t154;
-        let t156 = t29
-            * (t151
-                + (k[13] * (t152 - t32 * (t85 * (t32 * t152))) + k[28] * t146
-                    + (t153 - t155)));
-        let t157 = T::from_f64(2.0) * (t123 * t147);
-        let t158 = T::from_f64(0.8660254037844386) * t150;
-        let t159 = t85 * t147;
-        let t160 = T::from_f64(2.0) * (t99 * t147)
-            + T::from_f64(0.8660254037844386) * t154;
-        let t161 = t29
-            * (t157 - t158 + (k[13] * t159 + t0 * (k[7] + t142) + k[28] * t147 + t160));
-        let t162 = k[32] * t140;
-        let t163 = k[10]
-            + (t41 * (k[0] * (t36 * t145 + t40 * t156 + t63 * t161)) + k[18] * t85)
-            + t1 * (k[17] * t143 - t162) + t0 * (k[17] * t159 + k[9] * t147);
-        let out_pd1 = t163;
+        let t99 = T::from_f64(1.0) / t98;
+        let t103 = k[12] * t99;
+        let t148 = T::from_f64(2.0) * (t103 * t144);
+        let t149 = t29
+            * (t145 + (t1 * t146 + k[13] * t147 + t1 * k[7] + k[28] * t144 + t148));
+        let t42 = t12 * t41 + t15 * t38;
+        let t43 = t16 * t38 + t18 * t41;
+        let t44 = t19 + t42 - t43;
+        let t150 = t44 * t47;
+        let t65 = t15 * t36 - t4 * t41;
+        let t66 = t10 * t41 + t16 * t36;
+        let t67 = t17 - t65 + t66;
+        let t151 = t67 * t47;
+        let t152 = T::from_f64(0.8660254037844386) * t151;
+        let t153 = T::from_f64(0.5) * t150;
+        let t154 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t152 + t153))))));
+        let t155 = T::from_f64(2.0) * (t127 * t150) - T::from_f64(0.5) * t154;
+        let t156 = t89 * t150;
+        let t157 = T::from_f64(2.0) * (t103 * t150);
+        let t158 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t153 - t152))))));
+        let t159 = T::from_f64(0.5) * t158;
+        let t160 = t29
+            * (t155
+                + (k[13] * (t156 - t36 * (t89 * (t36 * t156))) + k[28] * t150
+                    + (t157 - t159)));
+        let t161 = T::from_f64(2.0) * (t127 * t151);
+        let t162 = T::from_f64(0.8660254037844386) * t154;
+        let t163 = t89 * t151;
+        let t164 = T::from_f64(2.0) * (t103 * t151)
+            + T::from_f64(0.8660254037844386) * t158;
+        let t165 = t29
+            * (t161 - t162 + (k[13] * t163 + t0 * (k[7] + t146) + k[28] * t151 + t164));
+        let t166 = k[32] * t144;
+        let t167 = k[10]
+            + (t45 * (k[0] * (t40 * t149 + t44 * t160 + t67 * t165)) + k[18] * t89)
+            + t1 * (k[17] * t147 - t166) + t0 * (k[17] * t163 + k[9] * t151);
+        let out_pd1 = t167;
         if !(out_pd1 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let t46 = t34 - t18;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t37 + t15;
-        let t49 = t5 * t47 - t6 * t48;
-        let t50 = t49 * t42;
-        let t169 = t33 * t50;
-        let t170 = T::from_f64(2.0) * (t123 * t169);
-        let t171 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
-        let t172 = T::from_f64(0.25) * t32;
-        let t173 = T::from_f64(0.8660254037844386) * t90;
-        let t174 = t171 - t32 * (t172 + t173);
-        if !(t174 != T::zero()) {
+        let t50 = t38 - t18;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t41 + t16;
+        let t53 = t5 * t51 - t6 * t52;
+        let t54 = t53 * t46;
+        let t173 = t37 * t54;
+        let t174 = T::from_f64(2.0) * (t127 * t173);
+        let t175 = k[11] - T::from_f64(0.7499999999999999) * (t94 * t94);
+        let t176 = T::from_f64(0.25) * t36;
+        let t177 = T::from_f64(0.8660254037844386) * t94;
+        let t178 = t175 - t36 * (t176 + t177);
+        if !(t178 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t175 = T::from_f64(1.0) / t174;
-        let t176 = T::from_f64(2.0) * (t99 * t169);
-        let t177 = t29
-            * (t170
-                + (t6 * (k[17] * t175) + k[13] * (t85 * t169) + t6 * k[7] + k[28] * t169
-                    + t176));
-        let t178 = -t38;
-        let t179 = t178 * t50;
-        let t180 = t61 * t50;
-        let t181 = T::from_f64(0.8660254037844386) * t180;
-        let t182 = T::from_f64(0.5) * t179;
-        let t183 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t181 + t182))))));
-        let t184 = T::from_f64(2.0) * (t123 * t179) - T::from_f64(0.5) * t183;
-        let t185 = t5 * t175;
-        let t186 = t85 * t179;
-        let t187 = T::from_f64(2.0) * (t99 * t179);
-        let t188 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t182 - t181))))));
-        let t189 = T::from_f64(0.5) * t188;
-        let t190 = t29
-            * (t184
-                + (k[29] * t185 + k[13] * (t186 - t32 * (t85 * (t32 * t186)))
-                    + t5 * k[34] + k[28] * t179 + (t187 - t189)));
-        let t191 = T::from_f64(2.0) * (t123 * t180);
-        let t192 = T::from_f64(0.8660254037844386) * t183;
-        let t193 = T::from_f64(2.0) * (t99 * t180)
-            + T::from_f64(0.8660254037844386) * t188;
+        let t179 = T::from_f64(1.0) / t178;
+        let t180 = T::from_f64(2.0) * (t103 * t173);
+        let t181 = t29
+            * (t174
+                + (t6 * (k[17] * t179) + k[13] * (t89 * t173) + t6 * k[7] + k[28] * t173
+                    + t180));
+        let t182 = -t42;
+        let t183 = t182 * t54;
+        let t184 = t65 * t54;
+        let t185 = T::from_f64(0.8660254037844386) * t184;
+        let t186 = T::from_f64(0.5) * t183;
+        let t187 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t185 + t186))))));
+        let t188 = T::from_f64(2.0) * (t127 * t183) - T::from_f64(0.5) * t187;
+        let t189 = t5 * t179;
+        let t190 = t89 * t183;
+        let t191 = T::from_f64(2.0) * (t103 * t183);
+        let t192 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t186 - t185))))));
+        let t193 = T::from_f64(0.5) * t192;
         let t194 = t29
-            * (t191 - t192
-                + (k[13] * (t85 * t180) - k[26] * t185 + t5 * k[33] + k[28] * t180
-                    + t193));
-        let t195 = k[32] * t169;
-        let t196 = k[27] * t180;
-        let t197 = k[30] * t179;
-        let t165 = k[27] * t147;
-        let t166 = k[30] * t146;
-        let t167 = t49 * (k[0] * (t33 * t145 - t38 * t156 + t61 * t161))
-            + t6 * (k[0] * t141 - t162)
+            * (t188
+                + (k[29] * t189 + k[13] * (t190 - t36 * (t89 * (t36 * t190)))
+                    + t5 * k[34] + k[28] * t183 + (t191 - t193)));
+        let t195 = T::from_f64(2.0) * (t127 * t184);
+        let t196 = T::from_f64(0.8660254037844386) * t187;
+        let t197 = T::from_f64(2.0) * (t103 * t184)
+            + T::from_f64(0.8660254037844386) * t192;
+        let t198 = t29
+            * (t195 - t196
+                + (k[13] * (t89 * t184) - k[26] * t189 + t5 * k[33] + k[28] * t184
+                    + t197));
+        let t199 = k[32] * t173;
+        let t200 = k[27] * t184;
+        let t201 = k[30] * t183;
+        let t169 = k[27] * t151;
+        let t170 = k[30] * t150;
+        let t171 = t53 * (k[0] * (t37 * t149 - t42 * t160 + t65 * t165))
+            + t6 * (k[0] * t145 - t166)
             + t5
-                * (t165 - t166
+                * (t169 - t170
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t151
-                            + T::from_f64(0.5) * (t158 - t157)));
-        let t164 = T::from_f64(1.0) / t163;
-        let t168 = t167 * t164;
-        let t198 = k[35]
-            + (t49 * (k[0] * (t33 * t177 + t178 * t190 + t61 * t194)) + k[18] * t175)
-            + t6 * (k[0] * t170 - t195)
+                        * (T::from_f64(0.8660254037844386) * t155
+                            + T::from_f64(0.5) * (t162 - t161)));
+        let t168 = T::from_f64(1.0) / t167;
+        let t172 = t171 * t168;
+        let t202 = k[35]
+            + (t53 * (k[0] * (t37 * t181 + t182 * t194 + t65 * t198)) + k[18] * t179)
+            + t6 * (k[0] * t174 - t199)
             + t5
-                * (t196 - t197
+                * (t200 - t201
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t184
-                            + T::from_f64(0.5) * (t192 - t191))) - t167 * t168;
-        let out_pd2 = t198;
+                        * (T::from_f64(0.8660254037844386) * t188
+                            + T::from_f64(0.5) * (t196 - t195))) - t171 * t172;
+        let out_pd2 = t202;
         if !(out_pd2 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let t52 = t34 - t12;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t37 + t14;
-        let t56 = t2 * t54 - t3 * t55;
-        let t57 = t56 * t42;
-        let t212 = t35 * t57;
-        let t213 = t171 + t32 * (t173 - t172);
-        if !(t213 != T::zero()) {
+        let t56 = t38 - t12;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t41 + t15;
+        let t60 = t2 * t58 - t3 * t59;
+        let t61 = t60 * t46;
+        let t216 = t39 * t61;
+        let t217 = t175 + t36 * (t177 - t176);
+        if !(t217 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t214 = T::from_f64(1.0) / t213;
-        let t215 = T::from_f64(2.0) * (t99 * t212);
-        let t216 = t39 * t57;
-        let t217 = -t62;
-        let t218 = t217 * t57;
-        let t219 = T::from_f64(0.8660254037844386) * t218;
-        let t220 = T::from_f64(0.5) * t216;
-        let t221 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t219 + t220))))));
-        let t222 = t85 * t216;
-        let t223 = t2 * t214;
-        let t224 = T::from_f64(2.0) * (t99 * t216);
-        let t225 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t220 - t219))))));
-        let t226 = T::from_f64(0.5) * t225;
-        let t227 = T::from_f64(2.0) * (t99 * t218)
-            + T::from_f64(0.8660254037844386) * t225;
-        let t208 = t56 * (k[0] * (t35 * t145 + t39 * t156 - t62 * t161))
-            + t3 * (k[0] * t144 - t162)
+        let t218 = T::from_f64(1.0) / t217;
+        let t219 = T::from_f64(2.0) * (t103 * t216);
+        let t220 = t43 * t61;
+        let t221 = -t66;
+        let t222 = t221 * t61;
+        let t223 = T::from_f64(0.8660254037844386) * t222;
+        let t224 = T::from_f64(0.5) * t220;
+        let t225 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t223 + t224))))));
+        let t226 = t89 * t220;
+        let t227 = t2 * t218;
+        let t228 = T::from_f64(2.0) * (t103 * t220);
+        let t229 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t224 - t223))))));
+        let t230 = T::from_f64(0.5) * t229;
+        let t231 = T::from_f64(2.0) * (t103 * t222)
+            + T::from_f64(0.8660254037844386) * t229;
+        let t212 = t60 * (k[0] * (t39 * t149 + t43 * t160 - t66 * t165))
+            + t3 * (k[0] * t148 - t166)
             + t2
-                * (t166 + t165
+                * (t170 + t169
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t155 - t153)
-                            - T::from_f64(0.5) * t160));
-        let t209 = t208 * t164;
-        let t210 = t56 * (k[0] * (t35 * t177 + t39 * t190 - t62 * t194))
-            + t3 * (k[0] * t176 - t195)
+                        * (T::from_f64(0.8660254037844386) * (t159 - t157)
+                            - T::from_f64(0.5) * t164));
+        let t213 = t212 * t168;
+        let t214 = t60 * (k[0] * (t39 * t181 + t43 * t194 - t66 * t198))
+            + t3 * (k[0] * t180 - t199)
             + t2
-                * (t197 + t196
+                * (t201 + t200
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t189 - t187)
-                            - T::from_f64(0.5) * t193)) - t167 * t209;
-        let t199 = T::from_f64(1.0) / t198;
-        let t211 = t199 * t210;
-        let t228 = k[35]
-            + (t56
+                        * (T::from_f64(0.8660254037844386) * (t193 - t191)
+                            - T::from_f64(0.5) * t197)) - t171 * t213;
+        let t203 = T::from_f64(1.0) / t202;
+        let t215 = t203 * t214;
+        let t232 = k[35]
+            + (t60
                 * (k[0]
-                    * (t35
+                    * (t39
                         * (t29
-                            * (T::from_f64(2.0) * (t123 * t212)
-                                + (t3 * (k[17] * t214) + k[13] * (t85 * t212) + t3 * k[7]
-                                    + k[28] * t212 + t215)))
-                        + t39
+                            * (T::from_f64(2.0) * (t127 * t216)
+                                + (t3 * (k[17] * t218) + k[13] * (t89 * t216) + t3 * k[7]
+                                    + k[28] * t216 + t219)))
+                        + t43
                             * (t29
-                                * (T::from_f64(2.0) * (t123 * t216)
-                                    - T::from_f64(0.5) * t221
-                                    + (k[13] * (t222 - t32 * (t85 * (t32 * t222)))
-                                        - k[29] * t223 + t2 * k[47] + k[28] * t216
-                                        + (t224 - t226))))
-                        + t217
+                                * (T::from_f64(2.0) * (t127 * t220)
+                                    - T::from_f64(0.5) * t225
+                                    + (k[13] * (t226 - t36 * (t89 * (t36 * t226)))
+                                        - k[29] * t227 + t2 * k[47] + k[28] * t220
+                                        + (t228 - t230))))
+                        + t221
                             * (t29
-                                * (T::from_f64(2.0) * (t123 * t218)
-                                    - T::from_f64(0.8660254037844386) * t221
-                                    + (k[13] * (t85 * t218) - k[26] * t223 + t2 * k[33]
-                                        + k[28] * t218 + t227))))) + k[18] * t214)
-            + t3 * (k[0] * t215 - k[32] * t212)
+                                * (T::from_f64(2.0) * (t127 * t222)
+                                    - T::from_f64(0.8660254037844386) * t225
+                                    + (k[13] * (t89 * t222) - k[26] * t227 + t2 * k[33]
+                                        + k[28] * t222 + t231))))) + k[18] * t218)
+            + t3 * (k[0] * t219 - k[32] * t216)
             + t2
-                * (k[30] * t216 + k[27] * t218
+                * (k[30] * t220 + k[27] * t222
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t226 - t224)
-                            - T::from_f64(0.5) * t227)) - t208 * t209 - t210 * t211;
-        let out_pd3 = t228;
+                        * (T::from_f64(0.8660254037844386) * (t230 - t228)
+                            - T::from_f64(0.5) * t231)) - t212 * t213 - t214 * t215;
+        let out_pd3 = t232;
         if !(out_pd3 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let out_passive1 = t84;
+        let out_passive1 = t88;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t233 = T::from_f64(-0.8660254037844386) * t46 - t115;
-        let out_passive2 = k[11] - t233 * t233;
+        let t237 = T::from_f64(-0.8660254037844386) * t50 - t119;
+        let out_passive2 = k[11] - t237 * t237;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t234 = T::from_f64(0.8660254037844386) * t52 - t91;
-        let out_passive3 = k[11] - t234 * t234;
+        let t238 = T::from_f64(0.8660254037844386) * t56 - t95;
+        let out_passive3 = k[11] - t238 * t238;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t44 = thd[0] * t43;
-        let t51 = thd[1] * t50;
-        let t58 = thd[2] * t57;
-        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
-        let t60 = t59 * t59;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t1 * t66 + t0 * t64;
-        let t70 = thd[0]
-            * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
-        let t71 = t68 + k[0] * t70;
-        let t72 = t6 * t66;
-        let t73 = T::from_f64(0.8660254037844386) * t59;
-        let t74 = T::from_f64(0.5) * t64;
-        let t75 = thd[1]
-            * (T::from_f64(2.0) * (t72 + t5 * (t73 - t74))
-                + thd[1] * (k[0] + t6 * t47 + t5 * t48));
-        let t76 = t68 + k[0] * t75;
-        let t77 = t3 * t66;
-        let t78 = thd[2]
-            * (T::from_f64(2.0) * (t77 - t2 * (t74 + t73))
-                + thd[2] * (k[0] + t3 * t54 + t2 * t55));
-        let t79 = t68 + k[0] * t78;
-        let t80 = t29 * (t36 * t71 + t33 * t76 + t35 * t79);
-        let t81 = k[7] * t80 - k[8];
-        let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
-        let t83 = t0 * t82;
-        let t86 = thd[2] * t2;
-        let t87 = t64 - t86 * k[25];
-        let t88 = t59 - t86 * k[23];
-        let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
-        let t93 = T::from_f64(2.0) * t92;
-        let t96 = t95 * t95;
-        let t97 = t89 * t93 * t96;
-        let t98 = k[12] * t97;
-        let t100 = thd[2] * thd[2];
-        let t101 = t3 * t100;
-        let t102 = t82 - k[25] * t101;
-        let t103 = t92 * t89;
-        let t104 = k[12] * (T::from_f64(2.0) * (t95 * t103));
-        let t105 = t89 * (t95 * t104);
-        let t106 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
-        let t107 = t106 - t101 * k[23];
-        let t108 = t105
-            + t92
-                * (t97 * t104
-                    + t95
+        let t48 = thd[0] * t47;
+        let t55 = thd[1] * t54;
+        let t62 = thd[2] * t61;
+        let t63 = t44 * t48 - t42 * t55 + t43 * t62;
+        let t64 = t63 * t63;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t40 * t48 + t37 * t55 + t39 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t1 * t70 + t0 * t68;
+        let t74 = thd[0]
+            * (T::from_f64(2.0) * t73 + thd[0] * (k[0] + t1 * t38 + t0 * t41));
+        let t75 = t72 + k[0] * t74;
+        let t76 = t6 * t70;
+        let t77 = T::from_f64(0.8660254037844386) * t63;
+        let t78 = T::from_f64(0.5) * t68;
+        let t79 = thd[1]
+            * (T::from_f64(2.0) * (t76 + t5 * (t77 - t78))
+                + thd[1] * (k[0] + t6 * t51 + t5 * t52));
+        let t80 = t72 + k[0] * t79;
+        let t81 = t3 * t70;
+        let t82 = thd[2]
+            * (T::from_f64(2.0) * (t81 - t2 * (t78 + t77))
+                + thd[2] * (k[0] + t3 * t58 + t2 * t59));
+        let t83 = t72 + k[0] * t82;
+        let t84 = t29 * (t40 * t75 + t37 * t80 + t39 * t83);
+        let t85 = k[7] * t84 - k[8];
+        let t86 = t29 * (t67 * t75 + t65 * t80 - t66 * t83);
+        let t87 = t0 * t86;
+        let t90 = thd[2] * t2;
+        let t91 = t68 - t90 * k[25];
+        let t92 = t63 - t90 * k[23];
+        let t93 = T::from_f64(0.8660254037844386) * t91 - T::from_f64(0.5) * t92;
+        let t97 = T::from_f64(2.0) * t96;
+        let t100 = t99 * t99;
+        let t101 = t93 * t97 * t100;
+        let t102 = k[12] * t101;
+        let t104 = thd[2] * thd[2];
+        let t105 = t3 * t104;
+        let t106 = t86 - k[25] * t105;
+        let t107 = t96 * t93;
+        let t108 = k[12] * (T::from_f64(2.0) * (t99 * t107));
+        let t109 = t93 * (t99 * t108);
+        let t110 = t29 * (t44 * t75 - t42 * t80 + t43 * t83);
+        let t111 = t110 - t105 * k[23];
+        let t112 = t109
+            + t96
+                * (t101 * t108
+                    + t99
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t103 * t97
-                                    + t95
-                                        * (t89 * t89
-                                            + t92
-                                                * (T::from_f64(0.8660254037844386) * t102
-                                                    - T::from_f64(0.5) * t107))))));
-        let t109 = k[0] * (thd[2] * t3) + t66;
-        let t110 = t93
-            * (t96 * (k[12] * (t87 * t87 + t88 * t88 + t109 * t109) - t103 * t104));
-        let t111 = thd[1] * t5;
-        let t112 = t64 - t111 * k[25];
-        let t113 = t111 * k[23] + t59;
-        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
-        let t117 = T::from_f64(2.0) * t116;
-        let t120 = t119 * t119;
-        let t121 = t114 * t117 * t120;
-        let t122 = k[12] * t121;
-        let t124 = thd[1] * thd[1];
-        let t125 = t6 * t124;
-        let t126 = t82 - k[25] * t125;
-        let t127 = t116 * t114;
-        let t128 = k[12] * (T::from_f64(2.0) * (t119 * t127));
-        let t129 = t114 * (t119 * t128);
-        let t130 = t125 * k[23] + t106;
-        let t131 = t129
-            + t116
-                * (t121 * t128
-                    + t119
+                                * (t107 * t101
+                                    + t99
+                                        * (t93 * t93
+                                            + t96
+                                                * (T::from_f64(0.8660254037844386) * t106
+                                                    - T::from_f64(0.5) * t111))))));
+        let t113 = k[0] * (thd[2] * t3) + t70;
+        let t114 = t97
+            * (t100 * (k[12] * (t91 * t91 + t92 * t92 + t113 * t113) - t107 * t108));
+        let t115 = thd[1] * t5;
+        let t116 = t68 - t115 * k[25];
+        let t117 = t115 * k[23] + t63;
+        let t118 = T::from_f64(-0.8660254037844386) * t116 - T::from_f64(0.5) * t117;
+        let t121 = T::from_f64(2.0) * t120;
+        let t124 = t123 * t123;
+        let t125 = t118 * t121 * t124;
+        let t126 = k[12] * t125;
+        let t128 = thd[1] * thd[1];
+        let t129 = t6 * t128;
+        let t130 = t86 - k[25] * t129;
+        let t131 = t120 * t118;
+        let t132 = k[12] * (T::from_f64(2.0) * (t123 * t131));
+        let t133 = t118 * (t123 * t132);
+        let t134 = t129 * k[23] + t110;
+        let t135 = t133
+            + t120
+                * (t125 * t132
+                    + t123
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t127 * t121
-                                    + t119
-                                        * (t114 * t114
-                                            + t116
-                                                * (T::from_f64(-0.8660254037844386) * t126
-                                                    - T::from_f64(0.5) * t130))))));
-        let t132 = k[0] * (thd[1] * t6) + t66;
-        let t133 = t129
-            - t117
-                * (t120
-                    * (k[12] * (t112 * t112 + t113 * t113 + t132 * t132) - t127 * t128));
-        let t134 = thd[0] * thd[0];
-        let t135 = T::from_f64(2.0) * t87 * t98 + t99 * (T::from_f64(2.0) * t102)
-            - T::from_f64(0.8660254037844386) * t108
-            - T::from_f64(0.8660254037844386) * (t110 - t105)
-            + (T::from_f64(2.0) * t112 * t122 + t123 * (T::from_f64(2.0) * t126)
-                + T::from_f64(0.8660254037844386) * t131
-                - T::from_f64(0.8660254037844386) * t133
-                + (k[9] * (t1 * t134) + (k[27] * (t101 + t125) + k[28] * t82)
-                    + t85
+                                * (t131 * t125
+                                    + t123
+                                        * (t118 * t118
+                                            + t120
+                                                * (T::from_f64(-0.8660254037844386) * t130
+                                                    - T::from_f64(0.5) * t134))))));
+        let t136 = k[0] * (thd[1] * t6) + t70;
+        let t137 = t133
+            - t121
+                * (t124
+                    * (k[12] * (t116 * t116 + t117 * t117 + t136 * t136) - t131 * t132));
+        let t138 = thd[0] * thd[0];
+        let t139 = T::from_f64(2.0) * t91 * t102 + t103 * (T::from_f64(2.0) * t106)
+            - T::from_f64(0.8660254037844386) * t112
+            - T::from_f64(0.8660254037844386) * (t114 - t109)
+            + (T::from_f64(2.0) * t116 * t126 + t127 * (T::from_f64(2.0) * t130)
+                + T::from_f64(0.8660254037844386) * t135
+                - T::from_f64(0.8660254037844386) * t137
+                + (k[9] * (t1 * t138) + (k[27] * (t105 + t129) + k[28] * t86)
+                    + t89
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
-                            + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))));
-        let t136 = k[13] * t106;
-        let t137 = T::from_f64(2.0) * t88 * t98 + t99 * (T::from_f64(2.0) * t107)
-            + T::from_f64(0.5) * t108 - T::from_f64(0.5) * (t105 - t110)
-            + (T::from_f64(2.0) * t113 * t122 + t123 * (T::from_f64(2.0) * t130)
-                + T::from_f64(0.5) * t131 - T::from_f64(0.5) * t133
-                + (k[30] * (t101 - t125) + k[28] * t106
-                    + t85
-                        * (t136
-                            + t32
-                                * (t85
-                                    * (t32 * (-t136 - k[16] * (t85 * (t32 * t60)))
-                                        - k[13] * (t65 + t67)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t69))))));
-        let t138 = T::from_f64(2.0) * t109 * t98
-            + t99 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
-            + (T::from_f64(2.0) * t132 * t122
-                + t123 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t111)))
-                + (k[31] + k[32] * (t0 * t134 + (t2 * t100 + t5 * t124)) + k[28] * t80
-                    + t85
+                            * (thd[0] * t1 * k[17] + k[14] * (t89 * (t36 * (t0 * t63))))
+                            + (k[16] * (t89 * (t36 * (t68 * t63))) + k[13] * t86))));
+        let t140 = k[13] * t110;
+        let t141 = T::from_f64(2.0) * t92 * t102 + t103 * (T::from_f64(2.0) * t111)
+            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
+            + (T::from_f64(2.0) * t117 * t126 + t127 * (T::from_f64(2.0) * t134)
+                + T::from_f64(0.5) * t135 - T::from_f64(0.5) * t137
+                + (k[30] * (t105 - t129) + k[28] * t110
+                    + t89
+                        * (t140
+                            + t36
+                                * (t89
+                                    * (t36 * (-t140 - k[16] * (t89 * (t36 * t64)))
+                                        - k[13] * (t69 + t71)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t73))))));
+        let t142 = T::from_f64(2.0) * t113 * t102
+            + t103 * (T::from_f64(2.0) * (t84 - k[0] * (thd[2] * t90)))
+            + (T::from_f64(2.0) * t136 * t126
+                + t127 * (T::from_f64(2.0) * (t84 - k[0] * (thd[1] * t115)))
+                + (k[31] + k[32] * (t0 * t138 + (t2 * t104 + t5 * t128)) + k[28] * t84
+                    + t89
                         * (thd[0]
-                            * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))));
-        let t139 = tau[0]
+                            * (k[14] * (t89 * (t36 * (t1 * t63))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t89 * (t36 * (t63 * t70))) + k[13] * t84))));
+        let t143 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t81 + k[7] * t83
-                    + t85
-                        * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
-                            + k[17] * (t83 + t1 * t80))
-                    + t43 * (t63 * t135 + t40 * t137 + t36 * t138)));
-        let t200 = k[33] * t82;
-        let t201 = k[37] * t90;
-        let t202 = k[29] * t32;
-        let t203 = k[36] * t90;
-        let t204 = t5 * t59;
-        let t205 = k[29] * t106;
-        let t206 = k[26] * t82;
-        let t207 = tau[1]
+                + (t1 * t85 + k[7] * t87
+                    + t89
+                        * (t63 * (t36 * (t89 * (thd[0] * k[15] + k[14] * t73)))
+                            + k[17] * (t87 + t1 * t84))
+                    + t47 * (t67 * t139 + t44 * t141 + t40 * t142)));
+        let t204 = k[33] * t86;
+        let t205 = k[37] * t94;
+        let t206 = k[29] * t36;
+        let t207 = k[36] * t94;
+        let t208 = t5 * t63;
+        let t209 = k[29] * t110;
+        let t210 = k[26] * t86;
+        let t211 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t200 + k[34] * t106) + t6 * t81
-                    + t175
-                        * (t175
-                            * (t64
+                + (t5 * (t204 + k[34] * t110) + t6 * t85
+                    + t179
+                        * (t179
+                            * (t68
                                 * (t5
-                                    * (t64 * (k[41] * t32 + k[38] * t90)
-                                        + t59 * (k[42] * t32 + k[39] * t90))
-                                    + (thd[1] * (k[40] * t32 + t201)
-                                        + t6 * (t66 * (t202 + t203))))
-                                + t59
-                                    * (t32 * (thd[1] * k[43] + k[44] * t204 + k[26] * t72)
-                                        + t90 * (thd[1] * k[40] + k[45] * t204 + k[29] * t72)))
-                            + (t5 * (t205 - t206) + k[17] * (t6 * t80)))
-                    + t50 * (t61 * t135 - t38 * t137 + t33 * t138))) - t139 * t168;
-        let t229 = t2 * t59;
-        let t230 = T::from_f64(1.0) / t228
+                                    * (t68 * (k[41] * t36 + k[38] * t94)
+                                        + t63 * (k[42] * t36 + k[39] * t94))
+                                    + (thd[1] * (k[40] * t36 + t205)
+                                        + t6 * (t70 * (t206 + t207))))
+                                + t63
+                                    * (t36 * (thd[1] * k[43] + k[44] * t208 + k[26] * t76)
+                                        + t94 * (thd[1] * k[40] + k[45] * t208 + k[29] * t76)))
+                            + (t5 * (t209 - t210) + k[17] * (t6 * t84)))
+                    + t54 * (t65 * t139 - t42 * t141 + t37 * t142))) - t143 * t172;
+        let t233 = t2 * t63;
+        let t234 = T::from_f64(1.0) / t232
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t200 + k[47] * t106) + t3 * t81
-                        + t214
-                            * (t214
-                                * (t64
+                    + (t2 * (t204 + k[47] * t110) + t3 * t85
+                        + t218
+                            * (t218
+                                * (t68
                                     * (t2
-                                        * (t64 * (k[44] * t32 + k[38] * t90)
-                                            + t59 * (k[42] * t32 + k[48] * t90))
-                                        + (thd[2] * (t201 + k[49] * t32)
-                                            + t3 * (t66 * (t203 - t202))))
-                                    + t59
-                                        * (t32 * (thd[2] * k[43] + k[41] * t229 + k[26] * t77)
-                                            + t90 * (thd[2] * k[49] + k[45] * t229 - k[29] * t77)))
-                                + (k[17] * (t3 * t80) - t2 * (t206 + t205)))
-                        + t57 * (t39 * t137 - t62 * t135 + t35 * t138))) - t139 * t209
-                - t211 * t207);
-        let t231 = t199 * t207 - t211 * t230;
-        let t232 = t139 * t164 - t168 * t231 - t209 * t230;
-        let out_acc1 = t232;
-        let out_acc2 = t231;
-        let out_acc3 = t230;
+                                        * (t68 * (k[44] * t36 + k[38] * t94)
+                                            + t63 * (k[42] * t36 + k[48] * t94))
+                                        + (thd[2] * (t205 + k[49] * t36)
+                                            + t3 * (t70 * (t207 - t206))))
+                                    + t63
+                                        * (t36 * (thd[2] * k[43] + k[41] * t233 + k[26] * t81)
+                                            + t94 * (thd[2] * k[49] + k[45] * t233 - k[29] * t81)))
+                                + (k[17] * (t3 * t84) - t2 * (t210 + t209)))
+                        + t61 * (t43 * t141 - t66 * t139 + t39 * t142))) - t143 * t213
+                - t215 * t211);
+        let t235 = t203 * t211 - t215 * t234;
+        let t236 = t143 * t168 - t172 * t235 - t213 * t234;
+        let out_acc1 = t236;
+        let out_acc2 = t235;
+        let out_acc3 = t234;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -3896,470 +3917,474 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t14 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t10 * t14 + t4 * t15;
+        let t14 = t13 * t13;
+        let t15 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t10 * t15 + t4 * t16;
         let t18 = t9 - t7;
-        let t22 = t15 * t12 - t18 * t14;
-        let t26 = t16 * t16 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t13;
-        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
-        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
-        let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t23 = t17 * (t18 * t20 - t12 * t19);
-        let t24 = t16 * t21 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t19 = t16 * t12 - t18 * t15;
+        let t20 = t17 * t17 + t19 * t19 + t14;
+        let t21 = t18 * t18 + t10 * t10 + t16 * t16;
+        let t22 = t12 * t12 + t4 * t4 + t15 * t15;
+        let t23 = t4 * t21 + t10 * t22;
+        let t24 = t18 * t22 - t12 * t21;
+        let t25 = -t23;
+        let t26 = t19 * t25 - t17 * t24;
+        let t27 = t14 * (t20 * k[53] - (t23 * t23 + t24 * t24)) - t26 * t26;
         let out_fk_disc = t27;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t14 * t20;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t30 = T::from_f64(0.5) / t13;
+        let t28 = t27.sqrt();
+        let t33 = t30 * t28;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t16 * t30;
-        let t34 = t21 - t31;
-        let t37 = t13 * t30;
-        let t41 = t0 * t34 - t1 * t37;
-        let t32 = t23 - t22 * t30;
-        let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t35 = t18 * t32 - t10 * t34;
-        let t36 = t13 - t33 - t35;
-        let t29 = t28 * (T::from_f64(1.0) / t27);
-        let t90 = k[51] + t8 + t34;
-        let t45 = t32 - t10;
-        let t115 = T::from_f64(0.5) * t45;
-        let t116 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t115;
-        let t118 = k[11] - t116 * t116;
-        if !(t118 != T::zero()) {
+        let t31 = t25 * t30;
+        let t32 = t24 * t30;
+        let t34 = (t17 * t31 + t19 * t32 + t33) * (T::from_f64(1.0) / t20);
+        let t35 = t17 * t34;
+        let t38 = t31 - t35;
+        let t41 = t13 * t34;
+        let t45 = t0 * t38 - t1 * t41;
+        let t36 = t32 - t19 * t34;
+        let t37 = t4 * (t35 - t31) - t12 * t36;
+        let t39 = t18 * t36 - t10 * t38;
+        let t40 = t13 - t37 - t39;
+        let t29 = t28 * (T::from_f64(1.0) / t27) * (t13 + t13);
+        let t94 = k[51] + t8 + t38;
+        let t49 = t36 - t10;
+        let t119 = T::from_f64(0.5) * t49;
+        let t120 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t94) - t119;
+        let t122 = k[11] - t120 * t120;
+        if !(t122 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t119 = T::from_f64(1.0) / t118;
-        let t123 = k[12] * t119;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t140 = t36 * t43;
-        let t141 = T::from_f64(2.0) * (t123 * t140);
-        let t84 = k[11] - t32 * t32;
-        if !(t84 != T::zero()) {
+        let t123 = T::from_f64(1.0) / t122;
+        let t127 = k[12] * t123;
+        let t46 = k[0] * t29;
+        let t47 = t45 * t46;
+        let t144 = t40 * t47;
+        let t145 = T::from_f64(2.0) * (t127 * t144);
+        let t88 = k[11] - t36 * t36;
+        if !(t88 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t85 = T::from_f64(1.0) / t84;
-        let t142 = k[17] * t85;
-        let t143 = t85 * t140;
-        let t53 = t4 + t32;
-        let t91 = T::from_f64(0.5) * t53;
-        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
-        let t94 = k[11] - t92 * t92;
-        if !(t94 != T::zero()) {
+        let t89 = T::from_f64(1.0) / t88;
+        let t146 = k[17] * t89;
+        let t147 = t89 * t144;
+        let t57 = t4 + t36;
+        let t95 = T::from_f64(0.5) * t57;
+        let t96 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t94) - t95;
+        let t98 = k[11] - t96 * t96;
+        if !(t98 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t95 = T::from_f64(1.0) / t94;
-        let t99 = k[12] * t95;
-        let t144 = T::from_f64(2.0) * (t99 * t140);
-        let t145 = t29
-            * (t141 + (t1 * t142 + k[13] * t143 + t1 * k[7] + k[28] * t140 + t144));
-        let t38 = t12 * t37 + t14 * t34;
-        let t39 = t15 * t34 + t18 * t37;
-        let t40 = t22 + t38 - t39;
-        let t146 = t40 * t43;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
-        let t147 = t63 * t43;
-        let t148 = T::from_f64(0.8660254037844386) * t147;
-        let t149 = T::from_f64(0.5) * t146;
-        let t150 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t148 + t149))))));
-        let t151 = T::from_f64(2.0) * (t123 * t146) - T::from_f64(0.5) * t150;
-        let t152 = t85 * t146;
-        let t153 = T::from_f64(2.0) * (t99 * t146);
-        let t154 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t149 - t148))))));
-        let t155 = T::from_f64(0.5) * t154;
-        let t156 = t29
-            * (t151
-                + (k[13] * (t152 - t32 * (t85 * (t32 * t152))) + k[28] * t146
-                    + (t153 - t155)));
-        let t157 = T::from_f64(2.0) * (t123 * t147);
-        let t158 = T::from_f64(0.8660254037844386) * t150;
-        let t159 = t85 * t147;
-        let t160 = T::from_f64(2.0) * (t99 * t147)
-            + T::from_f64(0.8660254037844386) * t154;
-        let t161 = t29
-            * (t157 - t158 + (k[13] * t159 + t0 * (k[7] + t142) + k[28] * t147 + t160));
-        let t162 = k[32] * t140;
-        let t163 = k[10]
-            + (t41 * (k[0] * (t36 * t145 + t40 * t156 + t63 * t161)) + k[18] * t85)
-            + t1 * (k[17] * t143 - t162) + t0 * (k[17] * t159 + k[9] * t147);
-        let out_pd1 = t163;
+        let t99 = T::from_f64(1.0) / t98;
+        let t103 = k[12] * t99;
+        let t148 = T::from_f64(2.0) * (t103 * t144);
+        let t149 = t29
+            * (t145 + (t1 * t146 + k[13] * t147 + t1 * k[7] + k[28] * t144 + t148));
+        let t42 = t12 * t41 + t15 * t38;
+        let t43 = t16 * t38 + t18 * t41;
+        let t44 = t19 + t42 - t43;
+        let t150 = t44 * t47;
+        let t65 = t15 * t36 - t4 * t41;
+        let t66 = t10 * t41 + t16 * t36;
+        let t67 = t17 - t65 + t66;
+        let t151 = t67 * t47;
+        let t152 = T::from_f64(0.8660254037844386) * t151;
+        let t153 = T::from_f64(0.5) * t150;
+        let t154 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t152 + t153))))));
+        let t155 = T::from_f64(2.0) * (t127 * t150) - T::from_f64(0.5) * t154;
+        let t156 = t89 * t150;
+        let t157 = T::from_f64(2.0) * (t103 * t150);
+        let t158 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t153 - t152))))));
+        let t159 = T::from_f64(0.5) * t158;
+        let t160 = t29
+            * (t155
+                + (k[13] * (t156 - t36 * (t89 * (t36 * t156))) + k[28] * t150
+                    + (t157 - t159)));
+        let t161 = T::from_f64(2.0) * (t127 * t151);
+        let t162 = T::from_f64(0.8660254037844386) * t154;
+        let t163 = t89 * t151;
+        let t164 = T::from_f64(2.0) * (t103 * t151)
+            + T::from_f64(0.8660254037844386) * t158;
+        let t165 = t29
+            * (t161 - t162 + (k[13] * t163 + t0 * (k[7] + t146) + k[28] * t151 + t164));
+        let t166 = k[32] * t144;
+        let t167 = k[10]
+            + (t45 * (k[0] * (t40 * t149 + t44 * t160 + t67 * t165)) + k[18] * t89)
+            + t1 * (k[17] * t147 - t166) + t0 * (k[17] * t163 + k[9] * t151);
+        let out_pd1 = t167;
         if !(out_pd1 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let t46 = t34 - t18;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t37 + t15;
-        let t49 = t5 * t47 - t6 * t48;
-        let t50 = t49 * t42;
-        let t169 = t33 * t50;
-        let t170 = T::from_f64(2.0) * (t123 * t169);
-        let t171 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
-        let t172 = T::from_f64(0.25) * t32;
-        let t173 = T::from_f64(0.8660254037844386) * t90;
-        let t174 = t171 - t32 * (t172 + t173);
-        if !(t174 != T::zero()) {
+        let t50 = t38 - t18;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t41 + t16;
+        let t53 = t5 * t51 - t6 * t52;
+        let t54 = t53 * t46;
+        let t173 = t37 * t54;
+        let t174 = T::from_f64(2.0) * (t127 * t173);
+        let t175 = k[11] - T::from_f64(0.7499999999999999) * (t94 * t94);
+        let t176 = T::from_f64(0.25) * t36;
+        let t177 = T::from_f64(0.8660254037844386) * t94;
+        let t178 = t175 - t36 * (t176 + t177);
+        if !(t178 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t175 = T::from_f64(1.0) / t174;
-        let t176 = T::from_f64(2.0) * (t99 * t169);
-        let t177 = t29
-            * (t170
-                + (t6 * (k[17] * t175) + k[13] * (t85 * t169) + t6 * k[7] + k[28] * t169
-                    + t176));
-        let t178 = -t38;
-        let t179 = t178 * t50;
-        let t180 = t61 * t50;
-        let t181 = T::from_f64(0.8660254037844386) * t180;
-        let t182 = T::from_f64(0.5) * t179;
-        let t183 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t181 + t182))))));
-        let t184 = T::from_f64(2.0) * (t123 * t179) - T::from_f64(0.5) * t183;
-        let t185 = t5 * t175;
-        let t186 = t85 * t179;
-        let t187 = T::from_f64(2.0) * (t99 * t179);
-        let t188 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t182 - t181))))));
-        let t189 = T::from_f64(0.5) * t188;
-        let t190 = t29
-            * (t184
-                + (k[29] * t185 + k[13] * (t186 - t32 * (t85 * (t32 * t186)))
-                    + t5 * k[34] + k[28] * t179 + (t187 - t189)));
-        let t191 = T::from_f64(2.0) * (t123 * t180);
-        let t192 = T::from_f64(0.8660254037844386) * t183;
-        let t193 = T::from_f64(2.0) * (t99 * t180)
-            + T::from_f64(0.8660254037844386) * t188;
+        let t179 = T::from_f64(1.0) / t178;
+        let t180 = T::from_f64(2.0) * (t103 * t173);
+        let t181 = t29
+            * (t174
+                + (t6 * (k[17] * t179) + k[13] * (t89 * t173) + t6 * k[7] + k[28] * t173
+                    + t180));
+        let t182 = -t42;
+        let t183 = t182 * t54;
+        let t184 = t65 * t54;
+        let t185 = T::from_f64(0.8660254037844386) * t184;
+        let t186 = T::from_f64(0.5) * t183;
+        let t187 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t185 + t186))))));
+        let t188 = T::from_f64(2.0) * (t127 * t183) - T::from_f64(0.5) * t187;
+        let t189 = t5 * t179;
+        let t190 = t89 * t183;
+        let t191 = T::from_f64(2.0) * (t103 * t183);
+        let t192 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t186 - t185))))));
+        let t193 = T::from_f64(0.5) * t192;
         let t194 = t29
-            * (t191 - t192
-                + (k[13] * (t85 * t180) - k[26] * t185 + t5 * k[33] + k[28] * t180
-                    + t193));
-        let t195 = k[32] * t169;
-        let t196 = k[27] * t180;
-        let t197 = k[30] * t179;
-        let t165 = k[27] * t147;
-        let t166 = k[30] * t146;
-        let t167 = t49 * (k[0] * (t33 * t145 - t38 * t156 + t61 * t161))
-            + t6 * (k[0] * t141 - t162)
+            * (t188
+                + (k[29] * t189 + k[13] * (t190 - t36 * (t89 * (t36 * t190)))
+                    + t5 * k[34] + k[28] * t183 + (t191 - t193)));
+        let t195 = T::from_f64(2.0) * (t127 * t184);
+        let t196 = T::from_f64(0.8660254037844386) * t187;
+        let t197 = T::from_f64(2.0) * (t103 * t184)
+            + T::from_f64(0.8660254037844386) * t192;
+        let t198 = t29
+            * (t195 - t196
+                + (k[13] * (t89 * t184) - k[26] * t189 + t5 * k[33] + k[28] * t184
+                    + t197));
+        let t199 = k[32] * t173;
+        let t200 = k[27] * t184;
+        let t201 = k[30] * t183;
+        let t169 = k[27] * t151;
+        let t170 = k[30] * t150;
+        let t171 = t53 * (k[0] * (t37 * t149 - t42 * t160 + t65 * t165))
+            + t6 * (k[0] * t145 - t166)
             + t5
-                * (t165 - t166
+                * (t169 - t170
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t151
-                            + T::from_f64(0.5) * (t158 - t157)));
-        let t164 = T::from_f64(1.0) / t163;
-        let t168 = t167 * t164;
-        let t198 = k[35]
-            + (t49 * (k[0] * (t33 * t177 + t178 * t190 + t61 * t194)) + k[18] * t175)
-            + t6 * (k[0] * t170 - t195)
+                        * (T::from_f64(0.8660254037844386) * t155
+                            + T::from_f64(0.5) * (t162 - t161)));
+        let t168 = T::from_f64(1.0) / t167;
+        let t172 = t171 * t168;
+        let t202 = k[35]
+            + (t53 * (k[0] * (t37 * t181 + t182 * t194 + t65 * t198)) + k[18] * t179)
+            + t6 * (k[0] * t174 - t199)
             + t5
-                * (t196 - t197
+                * (t200 - t201
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t184
-                            + T::from_f64(0.5) * (t192 - t191))) - t167 * t168;
-        let out_pd2 = t198;
+                        * (T::from_f64(0.8660254037844386) * t188
+                            + T::from_f64(0.5) * (t196 - t195))) - t171 * t172;
+        let out_pd2 = t202;
         if !(out_pd2 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let t52 = t34 - t12;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t37 + t14;
-        let t56 = t2 * t54 - t3 * t55;
-        let t57 = t56 * t42;
-        let t212 = t35 * t57;
-        let t213 = t171 + t32 * (t173 - t172);
-        if !(t213 != T::zero()) {
+        let t56 = t38 - t12;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t41 + t15;
+        let t60 = t2 * t58 - t3 * t59;
+        let t61 = t60 * t46;
+        let t216 = t39 * t61;
+        let t217 = t175 + t36 * (t177 - t176);
+        if !(t217 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t214 = T::from_f64(1.0) / t213;
-        let t215 = T::from_f64(2.0) * (t99 * t212);
-        let t216 = t39 * t57;
-        let t217 = -t62;
-        let t218 = t217 * t57;
-        let t219 = T::from_f64(0.8660254037844386) * t218;
-        let t220 = T::from_f64(0.5) * t216;
-        let t221 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t219 + t220))))));
-        let t222 = t85 * t216;
-        let t223 = t2 * t214;
-        let t224 = T::from_f64(2.0) * (t99 * t216);
-        let t225 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t220 - t219))))));
-        let t226 = T::from_f64(0.5) * t225;
-        let t227 = T::from_f64(2.0) * (t99 * t218)
-            + T::from_f64(0.8660254037844386) * t225;
-        let t208 = t56 * (k[0] * (t35 * t145 + t39 * t156 - t62 * t161))
-            + t3 * (k[0] * t144 - t162)
+        let t218 = T::from_f64(1.0) / t217;
+        let t219 = T::from_f64(2.0) * (t103 * t216);
+        let t220 = t43 * t61;
+        let t221 = -t66;
+        let t222 = t221 * t61;
+        let t223 = T::from_f64(0.8660254037844386) * t222;
+        let t224 = T::from_f64(0.5) * t220;
+        let t225 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t223 + t224))))));
+        let t226 = t89 * t220;
+        let t227 = t2 * t218;
+        let t228 = T::from_f64(2.0) * (t103 * t220);
+        let t229 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t224 - t223))))));
+        let t230 = T::from_f64(0.5) * t229;
+        let t231 = T::from_f64(2.0) * (t103 * t222)
+            + T::from_f64(0.8660254037844386) * t229;
+        let t212 = t60 * (k[0] * (t39 * t149 + t43 * t160 - t66 * t165))
+            + t3 * (k[0] * t148 - t166)
             + t2
-                * (t166 + t165
+                * (t170 + t169
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t155 - t153)
-                            - T::from_f64(0.5) * t160));
-        let t209 = t208 * t164;
-        let t210 = t56 * (k[0] * (t35 * t177 + t39 * t190 - t62 * t194))
-            + t3 * (k[0] * t176 - t195)
+                        * (T::from_f64(0.8660254037844386) * (t159 - t157)
+                            - T::from_f64(0.5) * t164));
+        let t213 = t212 * t168;
+        let t214 = t60 * (k[0] * (t39 * t181 + t43 * t194 - t66 * t198))
+            + t3 * (k[0] * t180 - t199)
             + t2
-                * (t197 + t196
+                * (t201 + t200
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t189 - t187)
-                            - T::from_f64(0.5) * t193)) - t167 * t209;
-        let t199 = T::from_f64(1.0) / t198;
-        let t211 = t199 * t210;
-        let t228 = k[35]
-            + (t56
+                        * (T::from_f64(0.8660254037844386) * (t193 - t191)
+                            - T::from_f64(0.5) * t197)) - t171 * t213;
+        let t203 = T::from_f64(1.0) / t202;
+        let t215 = t203 * t214;
+        let t232 = k[35]
+            + (t60
                 * (k[0]
-                    * (t35
+                    * (t39
                         * (t29
-                            * (T::from_f64(2.0) * (t123 * t212)
-                                + (t3 * (k[17] * t214) + k[13] * (t85 * t212) + t3 * k[7]
-                                    + k[28] * t212 + t215)))
-                        + t39
+                            * (T::from_f64(2.0) * (t127 * t216)
+                                + (t3 * (k[17] * t218) + k[13] * (t89 * t216) + t3 * k[7]
+                                    + k[28] * t216 + t219)))
+                        + t43
                             * (t29
-                                * (T::from_f64(2.0) * (t123 * t216)
-                                    - T::from_f64(0.5) * t221
-                                    + (k[13] * (t222 - t32 * (t85 * (t32 * t222)))
-                                        - k[29] * t223 + t2 * k[47] + k[28] * t216
-                                        + (t224 - t226))))
-                        + t217
+                                * (T::from_f64(2.0) * (t127 * t220)
+                                    - T::from_f64(0.5) * t225
+                                    + (k[13] * (t226 - t36 * (t89 * (t36 * t226)))
+                                        - k[29] * t227 + t2 * k[47] + k[28] * t220
+                                        + (t228 - t230))))
+                        + t221
                             * (t29
-                                * (T::from_f64(2.0) * (t123 * t218)
-                                    - T::from_f64(0.8660254037844386) * t221
-                                    + (k[13] * (t85 * t218) - k[26] * t223 + t2 * k[33]
-                                        + k[28] * t218 + t227))))) + k[18] * t214)
-            + t3 * (k[0] * t215 - k[32] * t212)
+                                * (T::from_f64(2.0) * (t127 * t222)
+                                    - T::from_f64(0.8660254037844386) * t225
+                                    + (k[13] * (t89 * t222) - k[26] * t227 + t2 * k[33]
+                                        + k[28] * t222 + t231))))) + k[18] * t218)
+            + t3 * (k[0] * t219 - k[32] * t216)
             + t2
-                * (k[30] * t216 + k[27] * t218
+                * (k[30] * t220 + k[27] * t222
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t226 - t224)
-                            - T::from_f64(0.5) * t227)) - t208 * t209 - t210 * t211;
-        let out_pd3 = t228;
+                        * (T::from_f64(0.8660254037844386) * (t230 - t228)
+                            - T::from_f64(0.5) * t231)) - t212 * t213 - t214 * t215;
+        let out_pd3 = t232;
         if !(out_pd3 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let out_passive1 = t84;
+        let out_passive1 = t88;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t233 = T::from_f64(-0.8660254037844386) * t46 - t115;
-        let out_passive2 = k[11] - t233 * t233;
+        let t237 = T::from_f64(-0.8660254037844386) * t50 - t119;
+        let out_passive2 = k[11] - t237 * t237;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t234 = T::from_f64(0.8660254037844386) * t52 - t91;
-        let out_passive3 = k[11] - t234 * t234;
+        let t238 = T::from_f64(0.8660254037844386) * t56 - t95;
+        let out_passive3 = k[11] - t238 * t238;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t44 = thd[0] * t43;
-        let t51 = thd[1] * t50;
-        let t58 = thd[2] * t57;
-        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
-        let t60 = t59 * t59;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t1 * t66 + t0 * t64;
-        let t70 = thd[0]
-            * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
-        let t71 = t68 + k[0] * t70;
-        let t72 = t6 * t66;
-        let t73 = T::from_f64(0.8660254037844386) * t59;
-        let t74 = T::from_f64(0.5) * t64;
-        let t75 = thd[1]
-            * (T::from_f64(2.0) * (t72 + t5 * (t73 - t74))
-                + thd[1] * (k[0] + t6 * t47 + t5 * t48));
-        let t76 = t68 + k[0] * t75;
-        let t77 = t3 * t66;
-        let t78 = thd[2]
-            * (T::from_f64(2.0) * (t77 - t2 * (t74 + t73))
-                + thd[2] * (k[0] + t3 * t54 + t2 * t55));
-        let t79 = t68 + k[0] * t78;
-        let t80 = t29 * (t36 * t71 + t33 * t76 + t35 * t79);
-        let t81 = k[7] * t80 - k[8];
-        let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
-        let t83 = t0 * t82;
-        let t86 = thd[2] * t2;
-        let t87 = t64 - t86 * k[25];
-        let t88 = t59 - t86 * k[23];
-        let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
-        let t93 = T::from_f64(2.0) * t92;
-        let t96 = t95 * t95;
-        let t97 = t89 * t93 * t96;
-        let t98 = k[12] * t97;
-        let t100 = thd[2] * thd[2];
-        let t101 = t3 * t100;
-        let t102 = t82 - k[25] * t101;
-        let t103 = t92 * t89;
-        let t104 = k[12] * (T::from_f64(2.0) * (t95 * t103));
-        let t105 = t89 * (t95 * t104);
-        let t106 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
-        let t107 = t106 - t101 * k[23];
-        let t108 = t105
-            + t92
-                * (t97 * t104
-                    + t95
+        let t48 = thd[0] * t47;
+        let t55 = thd[1] * t54;
+        let t62 = thd[2] * t61;
+        let t63 = t44 * t48 - t42 * t55 + t43 * t62;
+        let t64 = t63 * t63;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t40 * t48 + t37 * t55 + t39 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t1 * t70 + t0 * t68;
+        let t74 = thd[0]
+            * (T::from_f64(2.0) * t73 + thd[0] * (k[0] + t1 * t38 + t0 * t41));
+        let t75 = t72 + k[0] * t74;
+        let t76 = t6 * t70;
+        let t77 = T::from_f64(0.8660254037844386) * t63;
+        let t78 = T::from_f64(0.5) * t68;
+        let t79 = thd[1]
+            * (T::from_f64(2.0) * (t76 + t5 * (t77 - t78))
+                + thd[1] * (k[0] + t6 * t51 + t5 * t52));
+        let t80 = t72 + k[0] * t79;
+        let t81 = t3 * t70;
+        let t82 = thd[2]
+            * (T::from_f64(2.0) * (t81 - t2 * (t78 + t77))
+                + thd[2] * (k[0] + t3 * t58 + t2 * t59));
+        let t83 = t72 + k[0] * t82;
+        let t84 = t29 * (t40 * t75 + t37 * t80 + t39 * t83);
+        let t85 = k[7] * t84 - k[8];
+        let t86 = t29 * (t67 * t75 + t65 * t80 - t66 * t83);
+        let t87 = t0 * t86;
+        let t90 = thd[2] * t2;
+        let t91 = t68 - t90 * k[25];
+        let t92 = t63 - t90 * k[23];
+        let t93 = T::from_f64(0.8660254037844386) * t91 - T::from_f64(0.5) * t92;
+        let t97 = T::from_f64(2.0) * t96;
+        let t100 = t99 * t99;
+        let t101 = t93 * t97 * t100;
+        let t102 = k[12] * t101;
+        let t104 = thd[2] * thd[2];
+        let t105 = t3 * t104;
+        let t106 = t86 - k[25] * t105;
+        let t107 = t96 * t93;
+        let t108 = k[12] * (T::from_f64(2.0) * (t99 * t107));
+        let t109 = t93 * (t99 * t108);
+        let t110 = t29 * (t44 * t75 - t42 * t80 + t43 * t83);
+        let t111 = t110 - t105 * k[23];
+        let t112 = t109
+            + t96
+                * (t101 * t108
+                    + t99
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t103 * t97
-                                    + t95
-                                        * (t89 * t89
-                                            + t92
-                                                * (T::from_f64(0.8660254037844386) * t102
-                                                    - T::from_f64(0.5) * t107))))));
-        let t109 = k[0] * (thd[2] * t3) + t66;
-        let t110 = t93
-            * (t96 * (k[12] * (t87 * t87 + t88 * t88 + t109 * t109) - t103 * t104));
-        let t111 = thd[1] * t5;
-        let t112 = t64 - t111 * k[25];
-        let t113 = t111 * k[23] + t59;
-        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
-        let t117 = T::from_f64(2.0) * t116;
-        let t120 = t119 * t119;
-        let t121 = t114 * t117 * t120;
-        let t122 = k[12] * t121;
-        let t124 = thd[1] * thd[1];
-        let t125 = t6 * t124;
-        let t126 = t82 - k[25] * t125;
-        let t127 = t116 * t114;
-        let t128 = k[12] * (T::from_f64(2.0) * (t119 * t127));
-        let t129 = t114 * (t119 * t128);
-        let t130 = t125 * k[23] + t106;
-        let t131 = t129
-            + t116
-                * (t121 * t128
-                    + t119
+                                * (t107 * t101
+                                    + t99
+                                        * (t93 * t93
+                                            + t96
+                                                * (T::from_f64(0.8660254037844386) * t106
+                                                    - T::from_f64(0.5) * t111))))));
+        let t113 = k[0] * (thd[2] * t3) + t70;
+        let t114 = t97
+            * (t100 * (k[12] * (t91 * t91 + t92 * t92 + t113 * t113) - t107 * t108));
+        let t115 = thd[1] * t5;
+        let t116 = t68 - t115 * k[25];
+        let t117 = t115 * k[23] + t63;
+        let t118 = T::from_f64(-0.8660254037844386) * t116 - T::from_f64(0.5) * t117;
+        let t121 = T::from_f64(2.0) * t120;
+        let t124 = t123 * t123;
+        let t125 = t118 * t121 * t124;
+        let t126 = k[12] * t125;
+        let t128 = thd[1] * thd[1];
+        let t129 = t6 * t128;
+        let t130 = t86 - k[25] * t129;
+        let t131 = t120 * t118;
+        let t132 = k[12] * (T::from_f64(2.0) * (t123 * t131));
+        let t133 = t118 * (t123 * t132);
+        let t134 = t129 * k[23] + t110;
+        let t135 = t133
+            + t120
+                * (t125 * t132
+                    + t123
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t127 * t121
-                                    + t119
-                                        * (t114 * t114
-                                            + t116
-                                                * (T::from_f64(-0.8660254037844386) * t126
-                                                    - T::from_f64(0.5) * t130))))));
-        let t132 = k[0] * (thd[1] * t6) + t66;
-        let t133 = t129
-            - t117
-                * (t120
-                    * (k[12] * (t112 * t112 + t113 * t113 + t132 * t132) - t127 * t128));
-        let t134 = thd[0] * thd[0];
-        let t135 = T::from_f64(2.0) * t87 * t98 + t99 * (T::from_f64(2.0) * t102)
-            - T::from_f64(0.8660254037844386) * t108
-            - T::from_f64(0.8660254037844386) * (t110 - t105)
-            + (T::from_f64(2.0) * t112 * t122 + t123 * (T::from_f64(2.0) * t126)
-                + T::from_f64(0.8660254037844386) * t131
-                - T::from_f64(0.8660254037844386) * t133
-                + (k[9] * (t1 * t134) + (k[27] * (t101 + t125) + k[28] * t82)
-                    + t85
+                                * (t131 * t125
+                                    + t123
+                                        * (t118 * t118
+                                            + t120
+                                                * (T::from_f64(-0.8660254037844386) * t130
+                                                    - T::from_f64(0.5) * t134))))));
+        let t136 = k[0] * (thd[1] * t6) + t70;
+        let t137 = t133
+            - t121
+                * (t124
+                    * (k[12] * (t116 * t116 + t117 * t117 + t136 * t136) - t131 * t132));
+        let t138 = thd[0] * thd[0];
+        let t139 = T::from_f64(2.0) * t91 * t102 + t103 * (T::from_f64(2.0) * t106)
+            - T::from_f64(0.8660254037844386) * t112
+            - T::from_f64(0.8660254037844386) * (t114 - t109)
+            + (T::from_f64(2.0) * t116 * t126 + t127 * (T::from_f64(2.0) * t130)
+                + T::from_f64(0.8660254037844386) * t135
+                - T::from_f64(0.8660254037844386) * t137
+                + (k[9] * (t1 * t138) + (k[27] * (t105 + t129) + k[28] * t86)
+                    + t89
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
-                            + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))));
-        let t136 = k[13] * t106;
-        let t137 = T::from_f64(2.0) * t88 * t98 + t99 * (T::from_f64(2.0) * t107)
-            + T::from_f64(0.5) * t108 - T::from_f64(0.5) * (t105 - t110)
-            + (T::from_f64(2.0) * t113 * t122 + t123 * (T::from_f64(2.0) * t130)
-                + T::from_f64(0.5) * t131 - T::from_f64(0.5) * t133
-                + (k[30] * (t101 - t125) + k[28] * t106
-                    + t85
-                        * (t136
-                            + t32
-                                * (t85
-                                    * (t32 * (-t136 - k[16] * (t85 * (t32 * t60)))
-                                        - k[13] * (t65 + t67)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t69))))));
-        let t138 = T::from_f64(2.0) * t109 * t98
-            + t99 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
-            + (T::from_f64(2.0) * t132 * t122
-                + t123 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t111)))
-                + (k[31] + k[32] * (t0 * t134 + (t2 * t100 + t5 * t124)) + k[28] * t80
-                    + t85
+                            * (thd[0] * t1 * k[17] + k[14] * (t89 * (t36 * (t0 * t63))))
+                            + (k[16] * (t89 * (t36 * (t68 * t63))) + k[13] * t86))));
+        let t140 = k[13] * t110;
+        let t141 = T::from_f64(2.0) * t92 * t102 + t103 * (T::from_f64(2.0) * t111)
+            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
+            + (T::from_f64(2.0) * t117 * t126 + t127 * (T::from_f64(2.0) * t134)
+                + T::from_f64(0.5) * t135 - T::from_f64(0.5) * t137
+                + (k[30] * (t105 - t129) + k[28] * t110
+                    + t89
+                        * (t140
+                            + t36
+                                * (t89
+                                    * (t36 * (-t140 - k[16] * (t89 * (t36 * t64)))
+                                        - k[13] * (t69 + t71)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t73))))));
+        let t142 = T::from_f64(2.0) * t113 * t102
+            + t103 * (T::from_f64(2.0) * (t84 - k[0] * (thd[2] * t90)))
+            + (T::from_f64(2.0) * t136 * t126
+                + t127 * (T::from_f64(2.0) * (t84 - k[0] * (thd[1] * t115)))
+                + (k[31] + k[32] * (t0 * t138 + (t2 * t104 + t5 * t128)) + k[28] * t84
+                    + t89
                         * (thd[0]
-                            * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))));
-        let t139 = tau[0]
+                            * (k[14] * (t89 * (t36 * (t1 * t63))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t89 * (t36 * (t63 * t70))) + k[13] * t84))));
+        let t143 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t81 + k[7] * t83
-                    + t85
-                        * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
-                            + k[17] * (t83 + t1 * t80))
-                    + t43 * (t63 * t135 + t40 * t137 + t36 * t138)));
-        let t200 = k[33] * t82;
-        let t201 = k[37] * t90;
-        let t202 = k[29] * t32;
-        let t203 = k[36] * t90;
-        let t204 = t5 * t59;
-        let t205 = k[29] * t106;
-        let t206 = k[26] * t82;
-        let t207 = tau[1]
+                + (t1 * t85 + k[7] * t87
+                    + t89
+                        * (t63 * (t36 * (t89 * (thd[0] * k[15] + k[14] * t73)))
+                            + k[17] * (t87 + t1 * t84))
+                    + t47 * (t67 * t139 + t44 * t141 + t40 * t142)));
+        let t204 = k[33] * t86;
+        let t205 = k[37] * t94;
+        let t206 = k[29] * t36;
+        let t207 = k[36] * t94;
+        let t208 = t5 * t63;
+        let t209 = k[29] * t110;
+        let t210 = k[26] * t86;
+        let t211 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t200 + k[34] * t106) + t6 * t81
-                    + t175
-                        * (t175
-                            * (t64
+                + (t5 * (t204 + k[34] * t110) + t6 * t85
+                    + t179
+                        * (t179
+                            * (t68
                                 * (t5
-                                    * (t64 * (k[41] * t32 + k[38] * t90)
-                                        + t59 * (k[42] * t32 + k[39] * t90))
-                                    + (thd[1] * (k[40] * t32 + t201)
-                                        + t6 * (t66 * (t202 + t203))))
-                                + t59
-                                    * (t32 * (thd[1] * k[43] + k[44] * t204 + k[26] * t72)
-                                        + t90 * (thd[1] * k[40] + k[45] * t204 + k[29] * t72)))
-                            + (t5 * (t205 - t206) + k[17] * (t6 * t80)))
-                    + t50 * (t61 * t135 - t38 * t137 + t33 * t138))) - t139 * t168;
-        let t229 = t2 * t59;
-        let t230 = T::from_f64(1.0) / t228
+                                    * (t68 * (k[41] * t36 + k[38] * t94)
+                                        + t63 * (k[42] * t36 + k[39] * t94))
+                                    + (thd[1] * (k[40] * t36 + t205)
+                                        + t6 * (t70 * (t206 + t207))))
+                                + t63
+                                    * (t36 * (thd[1] * k[43] + k[44] * t208 + k[26] * t76)
+                                        + t94 * (thd[1] * k[40] + k[45] * t208 + k[29] * t76)))
+                            + (t5 * (t209 - t210) + k[17] * (t6 * t84)))
+                    + t54 * (t65 * t139 - t42 * t141 + t37 * t142))) - t143 * t172;
+        let t233 = t2 * t63;
+        let t234 = T::from_f64(1.0) / t232
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t200 + k[47] * t106) + t3 * t81
-                        + t214
-                            * (t214
-                                * (t64
+                    + (t2 * (t204 + k[47] * t110) + t3 * t85
+                        + t218
+                            * (t218
+                                * (t68
                                     * (t2
-                                        * (t64 * (k[44] * t32 + k[38] * t90)
-                                            + t59 * (k[42] * t32 + k[48] * t90))
-                                        + (thd[2] * (t201 + k[49] * t32)
-                                            + t3 * (t66 * (t203 - t202))))
-                                    + t59
-                                        * (t32 * (thd[2] * k[43] + k[41] * t229 + k[26] * t77)
-                                            + t90 * (thd[2] * k[49] + k[45] * t229 - k[29] * t77)))
-                                + (k[17] * (t3 * t80) - t2 * (t206 + t205)))
-                        + t57 * (t39 * t137 - t62 * t135 + t35 * t138))) - t139 * t209
-                - t211 * t207);
-        let t231 = t199 * t207 - t211 * t230;
-        let t232 = t139 * t164 - t168 * t231 - t209 * t230;
-        let out_acc1 = t232;
-        let out_acc2 = t231;
-        let out_acc3 = t230;
+                                        * (t68 * (k[44] * t36 + k[38] * t94)
+                                            + t63 * (k[42] * t36 + k[48] * t94))
+                                        + (thd[2] * (t205 + k[49] * t36)
+                                            + t3 * (t70 * (t207 - t206))))
+                                    + t63
+                                        * (t36 * (thd[2] * k[43] + k[41] * t233 + k[26] * t81)
+                                            + t94 * (thd[2] * k[49] + k[45] * t233 - k[29] * t81)))
+                                + (k[17] * (t3 * t84) - t2 * (t210 + t209)))
+                        + t61 * (t43 * t141 - t66 * t139 + t39 * t142))) - t143 * t213
+                - t215 * t211);
+        let t235 = t203 * t211 - t215 * t234;
+        let t236 = t143 * t168 - t172 * t235 - t213 * t234;
+        let out_acc1 = t236;
+        let out_acc2 = t235;
+        let out_acc3 = t234;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t235 = t68 + k[0] * (t70 + t41 * t232);
-        let t236 = t68 + k[0] * (t75 + t49 * t231);
-        let t237 = t68 + k[0] * (t78 + t56 * t230);
+        let t239 = t72 + k[0] * (t74 + t45 * t236);
+        let t240 = t72 + k[0] * (t79 + t53 * t235);
+        let t241 = t72 + k[0] * (t82 + t60 * t234);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t90, t32, k[54] * t0 - t37],
-                xd: [t64, t59, t66],
+                x: [t94, t36, k[55] * t0 - t41],
+                xd: [t68, t63, t70],
                 xdd: [
-                    t29 * (t63 * t235 + t61 * t236 + t217 * t237),
-                    t29 * (t40 * t235 + t178 * t236 + t39 * t237),
-                    t29 * (t36 * t235 + t33 * t236 + t35 * t237),
+                    t29 * (t67 * t239 + t65 * t240 + t221 * t241),
+                    t29 * (t44 * t239 + t182 * t240 + t43 * t241),
+                    t29 * (t40 * t239 + t37 * t240 + t39 * t241),
                 ],
             },
         ))
@@ -4399,457 +4424,461 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t14 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t10 * t14 + t4 * t15;
+        let t14 = t13 * t13;
+        let t15 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t10 * t15 + t4 * t16;
         let t18 = t9 - t7;
-        let t22 = t15 * t12 - t18 * t14;
-        let t26 = t16 * t16 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t13;
-        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
-        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
-        let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t23 = t17 * (t18 * t20 - t12 * t19);
-        let t24 = t16 * t21 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t19 = t16 * t12 - t18 * t15;
+        let t20 = t17 * t17 + t19 * t19 + t14;
+        let t21 = t18 * t18 + t10 * t10 + t16 * t16;
+        let t22 = t12 * t12 + t4 * t4 + t15 * t15;
+        let t23 = t4 * t21 + t10 * t22;
+        let t24 = t18 * t22 - t12 * t21;
+        let t25 = -t23;
+        let t26 = t19 * t25 - t17 * t24;
+        let t27 = t14 * (t20 * k[53] - (t23 * t23 + t24 * t24)) - t26 * t26;
         let out_fk_disc = t27;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t14 * t20;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t30 = T::from_f64(0.5) / t13;
+        let t28 = t27.sqrt();
+        let t33 = t30 * t28;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t16 * t30;
-        let t34 = t21 - t31;
-        let t37 = t13 * t30;
-        let t41 = t0 * t34 - t1 * t37;
-        let t32 = t23 - t22 * t30;
-        let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t35 = t18 * t32 - t10 * t34;
-        let t36 = t13 - t33 - t35;
-        let t29 = t28 * (T::from_f64(1.0) / t27);
-        let t90 = k[51] + t8 + t34;
-        let t45 = t32 - t10;
-        let t115 = T::from_f64(0.5) * t45;
-        let t116 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t115;
-        let t118 = k[11] - t116 * t116;
-        if !(t118 != T::zero()) {
+        let t31 = t25 * t30;
+        let t32 = t24 * t30;
+        let t34 = (t17 * t31 + t19 * t32 + t33) * (T::from_f64(1.0) / t20);
+        let t35 = t17 * t34;
+        let t38 = t31 - t35;
+        let t41 = t13 * t34;
+        let t45 = t0 * t38 - t1 * t41;
+        let t36 = t32 - t19 * t34;
+        let t37 = t4 * (t35 - t31) - t12 * t36;
+        let t39 = t18 * t36 - t10 * t38;
+        let t40 = t13 - t37 - t39;
+        let t29 = t28 * (T::from_f64(1.0) / t27) * (t13 + t13);
+        let t94 = k[51] + t8 + t38;
+        let t49 = t36 - t10;
+        let t119 = T::from_f64(0.5) * t49;
+        let t120 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t94) - t119;
+        let t122 = k[11] - t120 * t120;
+        if !(t122 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t119 = T::from_f64(1.0) / t118;
-        let t123 = k[12] * t119;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t140 = t36 * t43;
-        let t141 = T::from_f64(2.0) * (t123 * t140);
-        let t84 = k[11] - t32 * t32;
-        if !(t84 != T::zero()) {
+        let t123 = T::from_f64(1.0) / t122;
+        let t127 = k[12] * t123;
+        let t46 = k[0] * t29;
+        let t47 = t45 * t46;
+        let t144 = t40 * t47;
+        let t145 = T::from_f64(2.0) * (t127 * t144);
+        let t88 = k[11] - t36 * t36;
+        if !(t88 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t85 = T::from_f64(1.0) / t84;
-        let t142 = k[17] * t85;
-        let t143 = t85 * t140;
-        let t53 = t4 + t32;
-        let t91 = T::from_f64(0.5) * t53;
-        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
-        let t94 = k[11] - t92 * t92;
-        if !(t94 != T::zero()) {
+        let t89 = T::from_f64(1.0) / t88;
+        let t146 = k[17] * t89;
+        let t147 = t89 * t144;
+        let t57 = t4 + t36;
+        let t95 = T::from_f64(0.5) * t57;
+        let t96 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t94) - t95;
+        let t98 = k[11] - t96 * t96;
+        if !(t98 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t95 = T::from_f64(1.0) / t94;
-        let t99 = k[12] * t95;
-        let t144 = T::from_f64(2.0) * (t99 * t140);
-        let t145 = t29
-            * (t141 + (t1 * t142 + k[13] * t143 + t1 * k[7] + k[28] * t140 + t144));
-        let t38 = t12 * t37 + t14 * t34;
-        let t39 = t15 * t34 + t18 * t37;
-        let t40 = t22 + t38 - t39;
-        let t146 = t40 * t43;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
-        let t147 = t63 * t43;
-        let t148 = T::from_f64(0.8660254037844386) * t147;
-        let t149 = T::from_f64(0.5) * t146;
-        let t150 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t148 + t149))))));
-        let t151 = T::from_f64(2.0) * (t123 * t146) - T::from_f64(0.5) * t150;
-        let t152 = t85 * t146;
-        let t153 = T::from_f64(2.0) * (t99 * t146);
-        let t154 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t149 - t148))))));
-        let t155 = T::from_f64(0.5) * t154;
-        let t156 = t29
-            * (t151
-                + (k[13] * (t152 - t32 * (t85 * (t32 * t152))) + k[28] * t146
-                    + (t153 - t155)));
-        let t157 = T::from_f64(2.0) * (t123 * t147);
-        let t158 = T::from_f64(0.8660254037844386) * t150;
-        let t159 = t85 * t147;
-        let t160 = T::from_f64(2.0) * (t99 * t147)
-            + T::from_f64(0.8660254037844386) * t154;
-        let t161 = t29
-            * (t157 - t158 + (k[13] * t159 + t0 * (k[7] + t142) + k[28] * t147 + t160));
-        let t162 = k[32] * t140;
-        let t163 = k[10]
-            + (t41 * (k[0] * (t36 * t145 + t40 * t156 + t63 * t161)) + k[18] * t85)
-            + t1 * (k[17] * t143 - t162) + t0 * (k[17] * t159 + k[9] * t147);
-        let out_pd1 = t163;
+        let t99 = T::from_f64(1.0) / t98;
+        let t103 = k[12] * t99;
+        let t148 = T::from_f64(2.0) * (t103 * t144);
+        let t149 = t29
+            * (t145 + (t1 * t146 + k[13] * t147 + t1 * k[7] + k[28] * t144 + t148));
+        let t42 = t12 * t41 + t15 * t38;
+        let t43 = t16 * t38 + t18 * t41;
+        let t44 = t19 + t42 - t43;
+        let t150 = t44 * t47;
+        let t65 = t15 * t36 - t4 * t41;
+        let t66 = t10 * t41 + t16 * t36;
+        let t67 = t17 - t65 + t66;
+        let t151 = t67 * t47;
+        let t152 = T::from_f64(0.8660254037844386) * t151;
+        let t153 = T::from_f64(0.5) * t150;
+        let t154 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t152 + t153))))));
+        let t155 = T::from_f64(2.0) * (t127 * t150) - T::from_f64(0.5) * t154;
+        let t156 = t89 * t150;
+        let t157 = T::from_f64(2.0) * (t103 * t150);
+        let t158 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t153 - t152))))));
+        let t159 = T::from_f64(0.5) * t158;
+        let t160 = t29
+            * (t155
+                + (k[13] * (t156 - t36 * (t89 * (t36 * t156))) + k[28] * t150
+                    + (t157 - t159)));
+        let t161 = T::from_f64(2.0) * (t127 * t151);
+        let t162 = T::from_f64(0.8660254037844386) * t154;
+        let t163 = t89 * t151;
+        let t164 = T::from_f64(2.0) * (t103 * t151)
+            + T::from_f64(0.8660254037844386) * t158;
+        let t165 = t29
+            * (t161 - t162 + (k[13] * t163 + t0 * (k[7] + t146) + k[28] * t151 + t164));
+        let t166 = k[32] * t144;
+        let t167 = k[10]
+            + (t45 * (k[0] * (t40 * t149 + t44 * t160 + t67 * t165)) + k[18] * t89)
+            + t1 * (k[17] * t147 - t166) + t0 * (k[17] * t163 + k[9] * t151);
+        let out_pd1 = t167;
         if !(out_pd1 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let t46 = t34 - t18;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t37 + t15;
-        let t49 = t5 * t47 - t6 * t48;
-        let t50 = t49 * t42;
-        let t169 = t33 * t50;
-        let t170 = T::from_f64(2.0) * (t123 * t169);
-        let t171 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
-        let t172 = T::from_f64(0.25) * t32;
-        let t173 = T::from_f64(0.8660254037844386) * t90;
-        let t174 = t171 - t32 * (t172 + t173);
-        if !(t174 != T::zero()) {
+        let t50 = t38 - t18;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t41 + t16;
+        let t53 = t5 * t51 - t6 * t52;
+        let t54 = t53 * t46;
+        let t173 = t37 * t54;
+        let t174 = T::from_f64(2.0) * (t127 * t173);
+        let t175 = k[11] - T::from_f64(0.7499999999999999) * (t94 * t94);
+        let t176 = T::from_f64(0.25) * t36;
+        let t177 = T::from_f64(0.8660254037844386) * t94;
+        let t178 = t175 - t36 * (t176 + t177);
+        if !(t178 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t175 = T::from_f64(1.0) / t174;
-        let t176 = T::from_f64(2.0) * (t99 * t169);
-        let t177 = t29
-            * (t170
-                + (t6 * (k[17] * t175) + k[13] * (t85 * t169) + t6 * k[7] + k[28] * t169
-                    + t176));
-        let t178 = -t38;
-        let t179 = t178 * t50;
-        let t180 = t61 * t50;
-        let t181 = T::from_f64(0.8660254037844386) * t180;
-        let t182 = T::from_f64(0.5) * t179;
-        let t183 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t181 + t182))))));
-        let t184 = T::from_f64(2.0) * (t123 * t179) - T::from_f64(0.5) * t183;
-        let t185 = t5 * t175;
-        let t186 = t85 * t179;
-        let t187 = T::from_f64(2.0) * (t99 * t179);
-        let t188 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t182 - t181))))));
-        let t189 = T::from_f64(0.5) * t188;
-        let t190 = t29
-            * (t184
-                + (k[29] * t185 + k[13] * (t186 - t32 * (t85 * (t32 * t186)))
-                    + t5 * k[34] + k[28] * t179 + (t187 - t189)));
-        let t191 = T::from_f64(2.0) * (t123 * t180);
-        let t192 = T::from_f64(0.8660254037844386) * t183;
-        let t193 = T::from_f64(2.0) * (t99 * t180)
-            + T::from_f64(0.8660254037844386) * t188;
+        let t179 = T::from_f64(1.0) / t178;
+        let t180 = T::from_f64(2.0) * (t103 * t173);
+        let t181 = t29
+            * (t174
+                + (t6 * (k[17] * t179) + k[13] * (t89 * t173) + t6 * k[7] + k[28] * t173
+                    + t180));
+        let t182 = -t42;
+        let t183 = t182 * t54;
+        let t184 = t65 * t54;
+        let t185 = T::from_f64(0.8660254037844386) * t184;
+        let t186 = T::from_f64(0.5) * t183;
+        let t187 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t185 + t186))))));
+        let t188 = T::from_f64(2.0) * (t127 * t183) - T::from_f64(0.5) * t187;
+        let t189 = t5 * t179;
+        let t190 = t89 * t183;
+        let t191 = T::from_f64(2.0) * (t103 * t183);
+        let t192 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t186 - t185))))));
+        let t193 = T::from_f64(0.5) * t192;
         let t194 = t29
-            * (t191 - t192
-                + (k[13] * (t85 * t180) - k[26] * t185 + t5 * k[33] + k[28] * t180
-                    + t193));
-        let t195 = k[32] * t169;
-        let t196 = k[27] * t180;
-        let t197 = k[30] * t179;
-        let t165 = k[27] * t147;
-        let t166 = k[30] * t146;
-        let t167 = t49 * (k[0] * (t33 * t145 - t38 * t156 + t61 * t161))
-            + t6 * (k[0] * t141 - t162)
+            * (t188
+                + (k[29] * t189 + k[13] * (t190 - t36 * (t89 * (t36 * t190)))
+                    + t5 * k[34] + k[28] * t183 + (t191 - t193)));
+        let t195 = T::from_f64(2.0) * (t127 * t184);
+        let t196 = T::from_f64(0.8660254037844386) * t187;
+        let t197 = T::from_f64(2.0) * (t103 * t184)
+            + T::from_f64(0.8660254037844386) * t192;
+        let t198 = t29
+            * (t195 - t196
+                + (k[13] * (t89 * t184) - k[26] * t189 + t5 * k[33] + k[28] * t184
+                    + t197));
+        let t199 = k[32] * t173;
+        let t200 = k[27] * t184;
+        let t201 = k[30] * t183;
+        let t169 = k[27] * t151;
+        let t170 = k[30] * t150;
+        let t171 = t53 * (k[0] * (t37 * t149 - t42 * t160 + t65 * t165))
+            + t6 * (k[0] * t145 - t166)
             + t5
-                * (t165 - t166
+                * (t169 - t170
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t151
-                            + T::from_f64(0.5) * (t158 - t157)));
-        let t164 = T::from_f64(1.0) / t163;
-        let t168 = t167 * t164;
-        let t198 = k[35]
-            + (t49 * (k[0] * (t33 * t177 + t178 * t190 + t61 * t194)) + k[18] * t175)
-            + t6 * (k[0] * t170 - t195)
+                        * (T::from_f64(0.8660254037844386) * t155
+                            + T::from_f64(0.5) * (t162 - t161)));
+        let t168 = T::from_f64(1.0) / t167;
+        let t172 = t171 * t168;
+        let t202 = k[35]
+            + (t53 * (k[0] * (t37 * t181 + t182 * t194 + t65 * t198)) + k[18] * t179)
+            + t6 * (k[0] * t174 - t199)
             + t5
-                * (t196 - t197
+                * (t200 - t201
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t184
-                            + T::from_f64(0.5) * (t192 - t191))) - t167 * t168;
-        let out_pd2 = t198;
+                        * (T::from_f64(0.8660254037844386) * t188
+                            + T::from_f64(0.5) * (t196 - t195))) - t171 * t172;
+        let out_pd2 = t202;
         if !(out_pd2 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let t52 = t34 - t12;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t37 + t14;
-        let t56 = t2 * t54 - t3 * t55;
-        let t57 = t56 * t42;
-        let t212 = t35 * t57;
-        let t213 = t171 + t32 * (t173 - t172);
-        if !(t213 != T::zero()) {
+        let t56 = t38 - t12;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t41 + t15;
+        let t60 = t2 * t58 - t3 * t59;
+        let t61 = t60 * t46;
+        let t216 = t39 * t61;
+        let t217 = t175 + t36 * (t177 - t176);
+        if !(t217 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t214 = T::from_f64(1.0) / t213;
-        let t215 = T::from_f64(2.0) * (t99 * t212);
-        let t216 = t39 * t57;
-        let t217 = -t62;
-        let t218 = t217 * t57;
-        let t219 = T::from_f64(0.8660254037844386) * t218;
-        let t220 = T::from_f64(0.5) * t216;
-        let t221 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t219 + t220))))));
-        let t222 = t85 * t216;
-        let t223 = t2 * t214;
-        let t224 = T::from_f64(2.0) * (t99 * t216);
-        let t225 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t220 - t219))))));
-        let t226 = T::from_f64(0.5) * t225;
-        let t227 = T::from_f64(2.0) * (t99 * t218)
-            + T::from_f64(0.8660254037844386) * t225;
-        let t208 = t56 * (k[0] * (t35 * t145 + t39 * t156 - t62 * t161))
-            + t3 * (k[0] * t144 - t162)
+        let t218 = T::from_f64(1.0) / t217;
+        let t219 = T::from_f64(2.0) * (t103 * t216);
+        let t220 = t43 * t61;
+        let t221 = -t66;
+        let t222 = t221 * t61;
+        let t223 = T::from_f64(0.8660254037844386) * t222;
+        let t224 = T::from_f64(0.5) * t220;
+        let t225 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t223 + t224))))));
+        let t226 = t89 * t220;
+        let t227 = t2 * t218;
+        let t228 = T::from_f64(2.0) * (t103 * t220);
+        let t229 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t224 - t223))))));
+        let t230 = T::from_f64(0.5) * t229;
+        let t231 = T::from_f64(2.0) * (t103 * t222)
+            + T::from_f64(0.8660254037844386) * t229;
+        let t212 = t60 * (k[0] * (t39 * t149 + t43 * t160 - t66 * t165))
+            + t3 * (k[0] * t148 - t166)
             + t2
-                * (t166 + t165
+                * (t170 + t169
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t155 - t153)
-                            - T::from_f64(0.5) * t160));
-        let t209 = t208 * t164;
-        let t210 = t56 * (k[0] * (t35 * t177 + t39 * t190 - t62 * t194))
-            + t3 * (k[0] * t176 - t195)
+                        * (T::from_f64(0.8660254037844386) * (t159 - t157)
+                            - T::from_f64(0.5) * t164));
+        let t213 = t212 * t168;
+        let t214 = t60 * (k[0] * (t39 * t181 + t43 * t194 - t66 * t198))
+            + t3 * (k[0] * t180 - t199)
             + t2
-                * (t197 + t196
+                * (t201 + t200
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t189 - t187)
-                            - T::from_f64(0.5) * t193)) - t167 * t209;
-        let t199 = T::from_f64(1.0) / t198;
-        let t211 = t199 * t210;
-        let t228 = k[35]
-            + (t56
+                        * (T::from_f64(0.8660254037844386) * (t193 - t191)
+                            - T::from_f64(0.5) * t197)) - t171 * t213;
+        let t203 = T::from_f64(1.0) / t202;
+        let t215 = t203 * t214;
+        let t232 = k[35]
+            + (t60
                 * (k[0]
-                    * (t35
+                    * (t39
                         * (t29
-                            * (T::from_f64(2.0) * (t123 * t212)
-                                + (t3 * (k[17] * t214) + k[13] * (t85 * t212) + t3 * k[7]
-                                    + k[28] * t212 + t215)))
-                        + t39
+                            * (T::from_f64(2.0) * (t127 * t216)
+                                + (t3 * (k[17] * t218) + k[13] * (t89 * t216) + t3 * k[7]
+                                    + k[28] * t216 + t219)))
+                        + t43
                             * (t29
-                                * (T::from_f64(2.0) * (t123 * t216)
-                                    - T::from_f64(0.5) * t221
-                                    + (k[13] * (t222 - t32 * (t85 * (t32 * t222)))
-                                        - k[29] * t223 + t2 * k[47] + k[28] * t216
-                                        + (t224 - t226))))
-                        + t217
+                                * (T::from_f64(2.0) * (t127 * t220)
+                                    - T::from_f64(0.5) * t225
+                                    + (k[13] * (t226 - t36 * (t89 * (t36 * t226)))
+                                        - k[29] * t227 + t2 * k[47] + k[28] * t220
+                                        + (t228 - t230))))
+                        + t221
                             * (t29
-                                * (T::from_f64(2.0) * (t123 * t218)
-                                    - T::from_f64(0.8660254037844386) * t221
-                                    + (k[13] * (t85 * t218) - k[26] * t223 + t2 * k[33]
-                                        + k[28] * t218 + t227))))) + k[18] * t214)
-            + t3 * (k[0] * t215 - k[32] * t212)
+                                * (T::from_f64(2.0) * (t127 * t222)
+                                    - T::from_f64(0.8660254037844386) * t225
+                                    + (k[13] * (t89 * t222) - k[26] * t227 + t2 * k[33]
+                                        + k[28] * t222 + t231))))) + k[18] * t218)
+            + t3 * (k[0] * t219 - k[32] * t216)
             + t2
-                * (k[30] * t216 + k[27] * t218
+                * (k[30] * t220 + k[27] * t222
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t226 - t224)
-                            - T::from_f64(0.5) * t227)) - t208 * t209 - t210 * t211;
-        let out_pd3 = t228;
+                        * (T::from_f64(0.8660254037844386) * (t230 - t228)
+                            - T::from_f64(0.5) * t231)) - t212 * t213 - t214 * t215;
+        let out_pd3 = t232;
         if !(out_pd3 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let out_passive1 = t84;
+        let out_passive1 = t88;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t233 = T::from_f64(-0.8660254037844386) * t46 - t115;
-        let out_passive2 = k[11] - t233 * t233;
+        let t237 = T::from_f64(-0.8660254037844386) * t50 - t119;
+        let out_passive2 = k[11] - t237 * t237;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t234 = T::from_f64(0.8660254037844386) * t52 - t91;
-        let out_passive3 = k[11] - t234 * t234;
+        let t238 = T::from_f64(0.8660254037844386) * t56 - t95;
+        let out_passive3 = k[11] - t238 * t238;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t44 = thd[0] * t43;
-        let t51 = thd[1] * t50;
-        let t58 = thd[2] * t57;
-        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
-        let t60 = t59 * t59;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t1 * t66 + t0 * t64;
-        let t70 = thd[0]
-            * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
-        let t71 = t68 + k[0] * t70;
-        let t72 = t6 * t66;
-        let t73 = T::from_f64(0.8660254037844386) * t59;
-        let t74 = T::from_f64(0.5) * t64;
-        let t75 = thd[1]
-            * (T::from_f64(2.0) * (t72 + t5 * (t73 - t74))
-                + thd[1] * (k[0] + t6 * t47 + t5 * t48));
-        let t76 = t68 + k[0] * t75;
-        let t77 = t3 * t66;
-        let t78 = thd[2]
-            * (T::from_f64(2.0) * (t77 - t2 * (t74 + t73))
-                + thd[2] * (k[0] + t3 * t54 + t2 * t55));
-        let t79 = t68 + k[0] * t78;
-        let t80 = t29 * (t36 * t71 + t33 * t76 + t35 * t79);
-        let t81 = k[7] * t80 - k[8];
-        let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
-        let t83 = t0 * t82;
-        let t86 = thd[2] * t2;
-        let t87 = t64 - t86 * k[25];
-        let t88 = t59 - t86 * k[23];
-        let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
-        let t93 = T::from_f64(2.0) * t92;
-        let t96 = t95 * t95;
-        let t97 = t89 * t93 * t96;
-        let t98 = k[12] * t97;
-        let t100 = thd[2] * thd[2];
-        let t101 = t3 * t100;
-        let t102 = t82 - k[25] * t101;
-        let t103 = t92 * t89;
-        let t104 = k[12] * (T::from_f64(2.0) * (t95 * t103));
-        let t105 = t89 * (t95 * t104);
-        let t106 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
-        let t107 = t106 - t101 * k[23];
-        let t108 = t105
-            + t92
-                * (t97 * t104
-                    + t95
+        let t48 = thd[0] * t47;
+        let t55 = thd[1] * t54;
+        let t62 = thd[2] * t61;
+        let t63 = t44 * t48 - t42 * t55 + t43 * t62;
+        let t64 = t63 * t63;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t40 * t48 + t37 * t55 + t39 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t1 * t70 + t0 * t68;
+        let t74 = thd[0]
+            * (T::from_f64(2.0) * t73 + thd[0] * (k[0] + t1 * t38 + t0 * t41));
+        let t75 = t72 + k[0] * t74;
+        let t76 = t6 * t70;
+        let t77 = T::from_f64(0.8660254037844386) * t63;
+        let t78 = T::from_f64(0.5) * t68;
+        let t79 = thd[1]
+            * (T::from_f64(2.0) * (t76 + t5 * (t77 - t78))
+                + thd[1] * (k[0] + t6 * t51 + t5 * t52));
+        let t80 = t72 + k[0] * t79;
+        let t81 = t3 * t70;
+        let t82 = thd[2]
+            * (T::from_f64(2.0) * (t81 - t2 * (t78 + t77))
+                + thd[2] * (k[0] + t3 * t58 + t2 * t59));
+        let t83 = t72 + k[0] * t82;
+        let t84 = t29 * (t40 * t75 + t37 * t80 + t39 * t83);
+        let t85 = k[7] * t84 - k[8];
+        let t86 = t29 * (t67 * t75 + t65 * t80 - t66 * t83);
+        let t87 = t0 * t86;
+        let t90 = thd[2] * t2;
+        let t91 = t68 - t90 * k[25];
+        let t92 = t63 - t90 * k[23];
+        let t93 = T::from_f64(0.8660254037844386) * t91 - T::from_f64(0.5) * t92;
+        let t97 = T::from_f64(2.0) * t96;
+        let t100 = t99 * t99;
+        let t101 = t93 * t97 * t100;
+        let t102 = k[12] * t101;
+        let t104 = thd[2] * thd[2];
+        let t105 = t3 * t104;
+        let t106 = t86 - k[25] * t105;
+        let t107 = t96 * t93;
+        let t108 = k[12] * (T::from_f64(2.0) * (t99 * t107));
+        let t109 = t93 * (t99 * t108);
+        let t110 = t29 * (t44 * t75 - t42 * t80 + t43 * t83);
+        let t111 = t110 - t105 * k[23];
+        let t112 = t109
+            + t96
+                * (t101 * t108
+                    + t99
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t103 * t97
-                                    + t95
-                                        * (t89 * t89
-                                            + t92
-                                                * (T::from_f64(0.8660254037844386) * t102
-                                                    - T::from_f64(0.5) * t107))))));
-        let t109 = k[0] * (thd[2] * t3) + t66;
-        let t110 = t93
-            * (t96 * (k[12] * (t87 * t87 + t88 * t88 + t109 * t109) - t103 * t104));
-        let t111 = thd[1] * t5;
-        let t112 = t64 - t111 * k[25];
-        let t113 = t111 * k[23] + t59;
-        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
-        let t117 = T::from_f64(2.0) * t116;
-        let t120 = t119 * t119;
-        let t121 = t114 * t117 * t120;
-        let t122 = k[12] * t121;
-        let t124 = thd[1] * thd[1];
-        let t125 = t6 * t124;
-        let t126 = t82 - k[25] * t125;
-        let t127 = t116 * t114;
-        let t128 = k[12] * (T::from_f64(2.0) * (t119 * t127));
-        let t129 = t114 * (t119 * t128);
-        let t130 = t125 * k[23] + t106;
-        let t131 = t129
-            + t116
-                * (t121 * t128
-                    + t119
+                                * (t107 * t101
+                                    + t99
+                                        * (t93 * t93
+                                            + t96
+                                                * (T::from_f64(0.8660254037844386) * t106
+                                                    - T::from_f64(0.5) * t111))))));
+        let t113 = k[0] * (thd[2] * t3) + t70;
+        let t114 = t97
+            * (t100 * (k[12] * (t91 * t91 + t92 * t92 + t113 * t113) - t107 * t108));
+        let t115 = thd[1] * t5;
+        let t116 = t68 - t115 * k[25];
+        let t117 = t115 * k[23] + t63;
+        let t118 = T::from_f64(-0.8660254037844386) * t116 - T::from_f64(0.5) * t117;
+        let t121 = T::from_f64(2.0) * t120;
+        let t124 = t123 * t123;
+        let t125 = t118 * t121 * t124;
+        let t126 = k[12] * t125;
+        let t128 = thd[1] * thd[1];
+        let t129 = t6 * t128;
+        let t130 = t86 - k[25] * t129;
+        let t131 = t120 * t118;
+        let t132 = k[12] * (T::from_f64(2.0) * (t123 * t131));
+        let t133 = t118 * (t123 * t132);
+        let t134 = t129 * k[23] + t110;
+        let t135 = t133
+            + t120
+                * (t125 * t132
+                    + t123
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t127 * t121
-                                    + t119
-                                        * (t114 * t114
-                                            + t116
-                                                * (T::from_f64(-0.8660254037844386) * t126
-                                                    - T::from_f64(0.5) * t130))))));
-        let t132 = k[0] * (thd[1] * t6) + t66;
-        let t133 = t129
-            - t117
-                * (t120
-                    * (k[12] * (t112 * t112 + t113 * t113 + t132 * t132) - t127 * t128));
-        let t134 = thd[0] * thd[0];
-        let t135 = T::from_f64(2.0) * t87 * t98 + t99 * (T::from_f64(2.0) * t102)
-            - T::from_f64(0.8660254037844386) * t108
-            - T::from_f64(0.8660254037844386) * (t110 - t105)
-            + (T::from_f64(2.0) * t112 * t122 + t123 * (T::from_f64(2.0) * t126)
-                + T::from_f64(0.8660254037844386) * t131
-                - T::from_f64(0.8660254037844386) * t133
-                + (k[9] * (t1 * t134) + (k[27] * (t101 + t125) + k[28] * t82)
-                    + t85
+                                * (t131 * t125
+                                    + t123
+                                        * (t118 * t118
+                                            + t120
+                                                * (T::from_f64(-0.8660254037844386) * t130
+                                                    - T::from_f64(0.5) * t134))))));
+        let t136 = k[0] * (thd[1] * t6) + t70;
+        let t137 = t133
+            - t121
+                * (t124
+                    * (k[12] * (t116 * t116 + t117 * t117 + t136 * t136) - t131 * t132));
+        let t138 = thd[0] * thd[0];
+        let t139 = T::from_f64(2.0) * t91 * t102 + t103 * (T::from_f64(2.0) * t106)
+            - T::from_f64(0.8660254037844386) * t112
+            - T::from_f64(0.8660254037844386) * (t114 - t109)
+            + (T::from_f64(2.0) * t116 * t126 + t127 * (T::from_f64(2.0) * t130)
+                + T::from_f64(0.8660254037844386) * t135
+                - T::from_f64(0.8660254037844386) * t137
+                + (k[9] * (t1 * t138) + (k[27] * (t105 + t129) + k[28] * t86)
+                    + t89
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
-                            + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))))
+                            * (thd[0] * t1 * k[17] + k[14] * (t89 * (t36 * (t0 * t63))))
+                            + (k[16] * (t89 * (t36 * (t68 * t63))) + k[13] * t86))))
             - h_ext[0];
-        let t136 = k[13] * t106;
-        let t137 = T::from_f64(2.0) * t88 * t98 + t99 * (T::from_f64(2.0) * t107)
-            + T::from_f64(0.5) * t108 - T::from_f64(0.5) * (t105 - t110)
-            + (T::from_f64(2.0) * t113 * t122 + t123 * (T::from_f64(2.0) * t130)
-                + T::from_f64(0.5) * t131 - T::from_f64(0.5) * t133
-                + (k[30] * (t101 - t125) + k[28] * t106
-                    + t85
-                        * (t136
-                            + t32
-                                * (t85
-                                    * (t32 * (-t136 - k[16] * (t85 * (t32 * t60)))
-                                        - k[13] * (t65 + t67)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t69)))))) - h_ext[1];
-        let t138 = T::from_f64(2.0) * t109 * t98
-            + t99 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
-            + (T::from_f64(2.0) * t132 * t122
-                + t123 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t111)))
-                + (k[31] + k[32] * (t0 * t134 + (t2 * t100 + t5 * t124)) + k[28] * t80
-                    + t85
+        let t140 = k[13] * t110;
+        let t141 = T::from_f64(2.0) * t92 * t102 + t103 * (T::from_f64(2.0) * t111)
+            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
+            + (T::from_f64(2.0) * t117 * t126 + t127 * (T::from_f64(2.0) * t134)
+                + T::from_f64(0.5) * t135 - T::from_f64(0.5) * t137
+                + (k[30] * (t105 - t129) + k[28] * t110
+                    + t89
+                        * (t140
+                            + t36
+                                * (t89
+                                    * (t36 * (-t140 - k[16] * (t89 * (t36 * t64)))
+                                        - k[13] * (t69 + t71)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t73)))))) - h_ext[1];
+        let t142 = T::from_f64(2.0) * t113 * t102
+            + t103 * (T::from_f64(2.0) * (t84 - k[0] * (thd[2] * t90)))
+            + (T::from_f64(2.0) * t136 * t126
+                + t127 * (T::from_f64(2.0) * (t84 - k[0] * (thd[1] * t115)))
+                + (k[31] + k[32] * (t0 * t138 + (t2 * t104 + t5 * t128)) + k[28] * t84
+                    + t89
                         * (thd[0]
-                            * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))))
+                            * (k[14] * (t89 * (t36 * (t1 * t63))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t89 * (t36 * (t63 * t70))) + k[13] * t84))))
             - h_ext[2];
-        let t139 = tau[0]
+        let t143 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t81 + k[7] * t83
-                    + t85
-                        * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
-                            + k[17] * (t83 + t1 * t80))
-                    + t43 * (t63 * t135 + t40 * t137 + t36 * t138)));
-        let t200 = k[33] * t82;
-        let t201 = k[37] * t90;
-        let t202 = k[29] * t32;
-        let t203 = k[36] * t90;
-        let t204 = t5 * t59;
-        let t205 = k[29] * t106;
-        let t206 = k[26] * t82;
-        let t207 = tau[1]
+                + (t1 * t85 + k[7] * t87
+                    + t89
+                        * (t63 * (t36 * (t89 * (thd[0] * k[15] + k[14] * t73)))
+                            + k[17] * (t87 + t1 * t84))
+                    + t47 * (t67 * t139 + t44 * t141 + t40 * t142)));
+        let t204 = k[33] * t86;
+        let t205 = k[37] * t94;
+        let t206 = k[29] * t36;
+        let t207 = k[36] * t94;
+        let t208 = t5 * t63;
+        let t209 = k[29] * t110;
+        let t210 = k[26] * t86;
+        let t211 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t200 + k[34] * t106) + t6 * t81
-                    + t175
-                        * (t175
-                            * (t64
+                + (t5 * (t204 + k[34] * t110) + t6 * t85
+                    + t179
+                        * (t179
+                            * (t68
                                 * (t5
-                                    * (t64 * (k[41] * t32 + k[38] * t90)
-                                        + t59 * (k[42] * t32 + k[39] * t90))
-                                    + (thd[1] * (k[40] * t32 + t201)
-                                        + t6 * (t66 * (t202 + t203))))
-                                + t59
-                                    * (t32 * (thd[1] * k[43] + k[44] * t204 + k[26] * t72)
-                                        + t90 * (thd[1] * k[40] + k[45] * t204 + k[29] * t72)))
-                            + (t5 * (t205 - t206) + k[17] * (t6 * t80)))
-                    + t50 * (t61 * t135 - t38 * t137 + t33 * t138))) - t139 * t168;
-        let t229 = t2 * t59;
-        let t230 = T::from_f64(1.0) / t228
+                                    * (t68 * (k[41] * t36 + k[38] * t94)
+                                        + t63 * (k[42] * t36 + k[39] * t94))
+                                    + (thd[1] * (k[40] * t36 + t205)
+                                        + t6 * (t70 * (t206 + t207))))
+                                + t63
+                                    * (t36 * (thd[1] * k[43] + k[44] * t208 + k[26] * t76)
+                                        + t94 * (thd[1] * k[40] + k[45] * t208 + k[29] * t76)))
+                            + (t5 * (t209 - t210) + k[17] * (t6 * t84)))
+                    + t54 * (t65 * t139 - t42 * t141 + t37 * t142))) - t143 * t172;
+        let t233 = t2 * t63;
+        let t234 = T::from_f64(1.0) / t232
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t200 + k[47] * t106) + t3 * t81
-                        + t214
-                            * (t214
-                                * (t64
+                    + (t2 * (t204 + k[47] * t110) + t3 * t85
+                        + t218
+                            * (t218
+                                * (t68
                                     * (t2
-                                        * (t64 * (k[44] * t32 + k[38] * t90)
-                                            + t59 * (k[42] * t32 + k[48] * t90))
-                                        + (thd[2] * (t201 + k[49] * t32)
-                                            + t3 * (t66 * (t203 - t202))))
-                                    + t59
-                                        * (t32 * (thd[2] * k[43] + k[41] * t229 + k[26] * t77)
-                                            + t90 * (thd[2] * k[49] + k[45] * t229 - k[29] * t77)))
-                                + (k[17] * (t3 * t80) - t2 * (t206 + t205)))
-                        + t57 * (t39 * t137 - t62 * t135 + t35 * t138))) - t139 * t209
-                - t211 * t207);
-        let t231 = t199 * t207 - t211 * t230;
-        let t232 = t139 * t164 - t168 * t231 - t209 * t230;
-        let out_acc1 = t232;
-        let out_acc2 = t231;
-        let out_acc3 = t230;
+                                        * (t68 * (k[44] * t36 + k[38] * t94)
+                                            + t63 * (k[42] * t36 + k[48] * t94))
+                                        + (thd[2] * (t205 + k[49] * t36)
+                                            + t3 * (t70 * (t207 - t206))))
+                                    + t63
+                                        * (t36 * (thd[2] * k[43] + k[41] * t233 + k[26] * t81)
+                                            + t94 * (thd[2] * k[49] + k[45] * t233 - k[29] * t81)))
+                                + (k[17] * (t3 * t84) - t2 * (t210 + t209)))
+                        + t61 * (t43 * t141 - t66 * t139 + t39 * t142))) - t143 * t213
+                - t215 * t211);
+        let t235 = t203 * t211 - t215 * t234;
+        let t236 = t143 * t168 - t172 * t235 - t213 * t234;
+        let out_acc1 = t236;
+        let out_acc2 = t235;
+        let out_acc3 = t234;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -4890,472 +4919,476 @@ impl<T: Real> PaperForm<T> {
         let t11 = t3 * k[25];
         let t12 = t9 - t11;
         let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t14 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t16 = t10 * t14 + t4 * t15;
+        let t14 = t13 * t13;
+        let t15 = k[0] * (t0 - t2);
+        let t16 = k[0] * (t0 - t5);
+        let t17 = t10 * t15 + t4 * t16;
         let t18 = t9 - t7;
-        let t22 = t15 * t12 - t18 * t14;
-        let t26 = t16 * t16 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t13;
-        let t19 = t18 * t18 + t10 * t10 + t15 * t15;
-        let t20 = t12 * t12 + t4 * t4 + t14 * t14;
-        let t21 = t17 * -(t4 * t19 + t10 * t20);
-        let t23 = t17 * (t18 * t20 - t12 * t19);
-        let t24 = t16 * t21 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t21 * t21 + t23 * t23 - k[11]);
+        let t19 = t16 * t12 - t18 * t15;
+        let t20 = t17 * t17 + t19 * t19 + t14;
+        let t21 = t18 * t18 + t10 * t10 + t16 * t16;
+        let t22 = t12 * t12 + t4 * t4 + t15 * t15;
+        let t23 = t4 * t21 + t10 * t22;
+        let t24 = t18 * t22 - t12 * t21;
+        let t25 = -t23;
+        let t26 = t19 * t25 - t17 * t24;
+        let t27 = t14 * (t20 * k[53] - (t23 * t23 + t24 * t24)) - t26 * t26;
         let out_fk_disc = t27;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t14 * t20;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t30 = T::from_f64(0.5) / t13;
+        let t28 = t27.sqrt();
+        let t33 = t30 * t28;
+        let out_det_phi_x = -t33;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t30 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t16 * t30;
-        let t34 = t21 - t31;
-        let t37 = t13 * t30;
-        let t41 = t0 * t34 - t1 * t37;
-        let t32 = t23 - t22 * t30;
-        let t33 = t4 * (t31 - t21) - t12 * t32;
-        let t35 = t18 * t32 - t10 * t34;
-        let t36 = t13 - t33 - t35;
-        let t29 = t28 * (T::from_f64(1.0) / t27);
-        let t90 = k[51] + t8 + t34;
-        let t45 = t32 - t10;
-        let t115 = T::from_f64(0.5) * t45;
-        let t116 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t90) - t115;
-        let t118 = k[11] - t116 * t116;
-        if !(t118 != T::zero()) {
+        let t31 = t25 * t30;
+        let t32 = t24 * t30;
+        let t34 = (t17 * t31 + t19 * t32 + t33) * (T::from_f64(1.0) / t20);
+        let t35 = t17 * t34;
+        let t38 = t31 - t35;
+        let t41 = t13 * t34;
+        let t45 = t0 * t38 - t1 * t41;
+        let t36 = t32 - t19 * t34;
+        let t37 = t4 * (t35 - t31) - t12 * t36;
+        let t39 = t18 * t36 - t10 * t38;
+        let t40 = t13 - t37 - t39;
+        let t29 = t28 * (T::from_f64(1.0) / t27) * (t13 + t13);
+        let t94 = k[51] + t8 + t38;
+        let t49 = t36 - t10;
+        let t119 = T::from_f64(0.5) * t49;
+        let t120 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t94) - t119;
+        let t122 = k[11] - t120 * t120;
+        if !(t122 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t119 = T::from_f64(1.0) / t118;
-        let t123 = k[12] * t119;
-        let t42 = k[0] * t29;
-        let t43 = t41 * t42;
-        let t140 = t36 * t43;
-        let t141 = T::from_f64(2.0) * (t123 * t140);
-        let t84 = k[11] - t32 * t32;
-        if !(t84 != T::zero()) {
+        let t123 = T::from_f64(1.0) / t122;
+        let t127 = k[12] * t123;
+        let t46 = k[0] * t29;
+        let t47 = t45 * t46;
+        let t144 = t40 * t47;
+        let t145 = T::from_f64(2.0) * (t127 * t144);
+        let t88 = k[11] - t36 * t36;
+        if !(t88 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t85 = T::from_f64(1.0) / t84;
-        let t142 = k[17] * t85;
-        let t143 = t85 * t140;
-        let t53 = t4 + t32;
-        let t91 = T::from_f64(0.5) * t53;
-        let t92 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t90) - t91;
-        let t94 = k[11] - t92 * t92;
-        if !(t94 != T::zero()) {
+        let t89 = T::from_f64(1.0) / t88;
+        let t146 = k[17] * t89;
+        let t147 = t89 * t144;
+        let t57 = t4 + t36;
+        let t95 = T::from_f64(0.5) * t57;
+        let t96 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t94) - t95;
+        let t98 = k[11] - t96 * t96;
+        if !(t98 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t95 = T::from_f64(1.0) / t94;
-        let t99 = k[12] * t95;
-        let t144 = T::from_f64(2.0) * (t99 * t140);
-        let t145 = t29
-            * (t141 + (t1 * t142 + k[13] * t143 + t1 * k[7] + k[28] * t140 + t144));
-        let t38 = t12 * t37 + t14 * t34;
-        let t39 = t15 * t34 + t18 * t37;
-        let t40 = t22 + t38 - t39;
-        let t146 = t40 * t43;
-        let t61 = t14 * t32 - t4 * t37;
-        let t62 = t10 * t37 + t15 * t32;
-        let t63 = t16 - t61 + t62;
-        let t147 = t63 * t43;
-        let t148 = T::from_f64(0.8660254037844386) * t147;
-        let t149 = T::from_f64(0.5) * t146;
-        let t150 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t148 + t149))))));
-        let t151 = T::from_f64(2.0) * (t123 * t146) - T::from_f64(0.5) * t150;
-        let t152 = t85 * t146;
-        let t153 = T::from_f64(2.0) * (t99 * t146);
-        let t154 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t149 - t148))))));
-        let t155 = T::from_f64(0.5) * t154;
-        let t156 = t29
-            * (t151
-                + (k[13] * (t152 - t32 * (t85 * (t32 * t152))) + k[28] * t146
-                    + (t153 - t155)));
-        let t157 = T::from_f64(2.0) * (t123 * t147);
-        let t158 = T::from_f64(0.8660254037844386) * t150;
-        let t159 = t85 * t147;
-        let t160 = T::from_f64(2.0) * (t99 * t147)
-            + T::from_f64(0.8660254037844386) * t154;
-        let t161 = t29
-            * (t157 - t158 + (k[13] * t159 + t0 * (k[7] + t142) + k[28] * t147 + t160));
-        let t162 = k[32] * t140;
-        let t163 = k[10]
-            + (t41 * (k[0] * (t36 * t145 + t40 * t156 + t63 * t161)) + k[18] * t85)
-            + t1 * (k[17] * t143 - t162) + t0 * (k[17] * t159 + k[9] * t147);
-        let out_pd1 = t163;
+        let t99 = T::from_f64(1.0) / t98;
+        let t103 = k[12] * t99;
+        let t148 = T::from_f64(2.0) * (t103 * t144);
+        let t149 = t29
+            * (t145 + (t1 * t146 + k[13] * t147 + t1 * k[7] + k[28] * t144 + t148));
+        let t42 = t12 * t41 + t15 * t38;
+        let t43 = t16 * t38 + t18 * t41;
+        let t44 = t19 + t42 - t43;
+        let t150 = t44 * t47;
+        let t65 = t15 * t36 - t4 * t41;
+        let t66 = t10 * t41 + t16 * t36;
+        let t67 = t17 - t65 + t66;
+        let t151 = t67 * t47;
+        let t152 = T::from_f64(0.8660254037844386) * t151;
+        let t153 = T::from_f64(0.5) * t150;
+        let t154 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t152 + t153))))));
+        let t155 = T::from_f64(2.0) * (t127 * t150) - T::from_f64(0.5) * t154;
+        let t156 = t89 * t150;
+        let t157 = T::from_f64(2.0) * (t103 * t150);
+        let t158 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t153 - t152))))));
+        let t159 = T::from_f64(0.5) * t158;
+        let t160 = t29
+            * (t155
+                + (k[13] * (t156 - t36 * (t89 * (t36 * t156))) + k[28] * t150
+                    + (t157 - t159)));
+        let t161 = T::from_f64(2.0) * (t127 * t151);
+        let t162 = T::from_f64(0.8660254037844386) * t154;
+        let t163 = t89 * t151;
+        let t164 = T::from_f64(2.0) * (t103 * t151)
+            + T::from_f64(0.8660254037844386) * t158;
+        let t165 = t29
+            * (t161 - t162 + (k[13] * t163 + t0 * (k[7] + t146) + k[28] * t151 + t164));
+        let t166 = k[32] * t144;
+        let t167 = k[10]
+            + (t45 * (k[0] * (t40 * t149 + t44 * t160 + t67 * t165)) + k[18] * t89)
+            + t1 * (k[17] * t147 - t166) + t0 * (k[17] * t163 + k[9] * t151);
+        let out_pd1 = t167;
         if !(out_pd1 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let t46 = t34 - t18;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t37 + t15;
-        let t49 = t5 * t47 - t6 * t48;
-        let t50 = t49 * t42;
-        let t169 = t33 * t50;
-        let t170 = T::from_f64(2.0) * (t123 * t169);
-        let t171 = k[11] - T::from_f64(0.7499999999999999) * (t90 * t90);
-        let t172 = T::from_f64(0.25) * t32;
-        let t173 = T::from_f64(0.8660254037844386) * t90;
-        let t174 = t171 - t32 * (t172 + t173);
-        if !(t174 != T::zero()) {
+        let t50 = t38 - t18;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t41 + t16;
+        let t53 = t5 * t51 - t6 * t52;
+        let t54 = t53 * t46;
+        let t173 = t37 * t54;
+        let t174 = T::from_f64(2.0) * (t127 * t173);
+        let t175 = k[11] - T::from_f64(0.7499999999999999) * (t94 * t94);
+        let t176 = T::from_f64(0.25) * t36;
+        let t177 = T::from_f64(0.8660254037844386) * t94;
+        let t178 = t175 - t36 * (t176 + t177);
+        if !(t178 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t175 = T::from_f64(1.0) / t174;
-        let t176 = T::from_f64(2.0) * (t99 * t169);
-        let t177 = t29
-            * (t170
-                + (t6 * (k[17] * t175) + k[13] * (t85 * t169) + t6 * k[7] + k[28] * t169
-                    + t176));
-        let t178 = -t38;
-        let t179 = t178 * t50;
-        let t180 = t61 * t50;
-        let t181 = T::from_f64(0.8660254037844386) * t180;
-        let t182 = T::from_f64(0.5) * t179;
-        let t183 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t181 + t182))))));
-        let t184 = T::from_f64(2.0) * (t123 * t179) - T::from_f64(0.5) * t183;
-        let t185 = t5 * t175;
-        let t186 = t85 * t179;
-        let t187 = T::from_f64(2.0) * (t99 * t179);
-        let t188 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t182 - t181))))));
-        let t189 = T::from_f64(0.5) * t188;
-        let t190 = t29
-            * (t184
-                + (k[29] * t185 + k[13] * (t186 - t32 * (t85 * (t32 * t186)))
-                    + t5 * k[34] + k[28] * t179 + (t187 - t189)));
-        let t191 = T::from_f64(2.0) * (t123 * t180);
-        let t192 = T::from_f64(0.8660254037844386) * t183;
-        let t193 = T::from_f64(2.0) * (t99 * t180)
-            + T::from_f64(0.8660254037844386) * t188;
+        let t179 = T::from_f64(1.0) / t178;
+        let t180 = T::from_f64(2.0) * (t103 * t173);
+        let t181 = t29
+            * (t174
+                + (t6 * (k[17] * t179) + k[13] * (t89 * t173) + t6 * k[7] + k[28] * t173
+                    + t180));
+        let t182 = -t42;
+        let t183 = t182 * t54;
+        let t184 = t65 * t54;
+        let t185 = T::from_f64(0.8660254037844386) * t184;
+        let t186 = T::from_f64(0.5) * t183;
+        let t187 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t185 + t186))))));
+        let t188 = T::from_f64(2.0) * (t127 * t183) - T::from_f64(0.5) * t187;
+        let t189 = t5 * t179;
+        let t190 = t89 * t183;
+        let t191 = T::from_f64(2.0) * (t103 * t183);
+        let t192 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t186 - t185))))));
+        let t193 = T::from_f64(0.5) * t192;
         let t194 = t29
-            * (t191 - t192
-                + (k[13] * (t85 * t180) - k[26] * t185 + t5 * k[33] + k[28] * t180
-                    + t193));
-        let t195 = k[32] * t169;
-        let t196 = k[27] * t180;
-        let t197 = k[30] * t179;
-        let t165 = k[27] * t147;
-        let t166 = k[30] * t146;
-        let t167 = t49 * (k[0] * (t33 * t145 - t38 * t156 + t61 * t161))
-            + t6 * (k[0] * t141 - t162)
+            * (t188
+                + (k[29] * t189 + k[13] * (t190 - t36 * (t89 * (t36 * t190)))
+                    + t5 * k[34] + k[28] * t183 + (t191 - t193)));
+        let t195 = T::from_f64(2.0) * (t127 * t184);
+        let t196 = T::from_f64(0.8660254037844386) * t187;
+        let t197 = T::from_f64(2.0) * (t103 * t184)
+            + T::from_f64(0.8660254037844386) * t192;
+        let t198 = t29
+            * (t195 - t196
+                + (k[13] * (t89 * t184) - k[26] * t189 + t5 * k[33] + k[28] * t184
+                    + t197));
+        let t199 = k[32] * t173;
+        let t200 = k[27] * t184;
+        let t201 = k[30] * t183;
+        let t169 = k[27] * t151;
+        let t170 = k[30] * t150;
+        let t171 = t53 * (k[0] * (t37 * t149 - t42 * t160 + t65 * t165))
+            + t6 * (k[0] * t145 - t166)
             + t5
-                * (t165 - t166
+                * (t169 - t170
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t151
-                            + T::from_f64(0.5) * (t158 - t157)));
-        let t164 = T::from_f64(1.0) / t163;
-        let t168 = t167 * t164;
-        let t198 = k[35]
-            + (t49 * (k[0] * (t33 * t177 + t178 * t190 + t61 * t194)) + k[18] * t175)
-            + t6 * (k[0] * t170 - t195)
+                        * (T::from_f64(0.8660254037844386) * t155
+                            + T::from_f64(0.5) * (t162 - t161)));
+        let t168 = T::from_f64(1.0) / t167;
+        let t172 = t171 * t168;
+        let t202 = k[35]
+            + (t53 * (k[0] * (t37 * t181 + t182 * t194 + t65 * t198)) + k[18] * t179)
+            + t6 * (k[0] * t174 - t199)
             + t5
-                * (t196 - t197
+                * (t200 - t201
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t184
-                            + T::from_f64(0.5) * (t192 - t191))) - t167 * t168;
-        let out_pd2 = t198;
+                        * (T::from_f64(0.8660254037844386) * t188
+                            + T::from_f64(0.5) * (t196 - t195))) - t171 * t172;
+        let out_pd2 = t202;
         if !(out_pd2 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let t52 = t34 - t12;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t37 + t14;
-        let t56 = t2 * t54 - t3 * t55;
-        let t57 = t56 * t42;
-        let t212 = t35 * t57;
-        let t213 = t171 + t32 * (t173 - t172);
-        if !(t213 != T::zero()) {
+        let t56 = t38 - t12;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t41 + t15;
+        let t60 = t2 * t58 - t3 * t59;
+        let t61 = t60 * t46;
+        let t216 = t39 * t61;
+        let t217 = t175 + t36 * (t177 - t176);
+        if !(t217 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t214 = T::from_f64(1.0) / t213;
-        let t215 = T::from_f64(2.0) * (t99 * t212);
-        let t216 = t39 * t57;
-        let t217 = -t62;
-        let t218 = t217 * t57;
-        let t219 = T::from_f64(0.8660254037844386) * t218;
-        let t220 = T::from_f64(0.5) * t216;
-        let t221 = t116
-            * (t119 * (T::from_f64(2.0) * (k[12] * (t119 * (t116 * (t219 + t220))))));
-        let t222 = t85 * t216;
-        let t223 = t2 * t214;
-        let t224 = T::from_f64(2.0) * (t99 * t216);
-        let t225 = t92
-            * (t95 * (T::from_f64(2.0) * (k[12] * (t95 * (t92 * (t220 - t219))))));
-        let t226 = T::from_f64(0.5) * t225;
-        let t227 = T::from_f64(2.0) * (t99 * t218)
-            + T::from_f64(0.8660254037844386) * t225;
-        let t208 = t56 * (k[0] * (t35 * t145 + t39 * t156 - t62 * t161))
-            + t3 * (k[0] * t144 - t162)
+        let t218 = T::from_f64(1.0) / t217;
+        let t219 = T::from_f64(2.0) * (t103 * t216);
+        let t220 = t43 * t61;
+        let t221 = -t66;
+        let t222 = t221 * t61;
+        let t223 = T::from_f64(0.8660254037844386) * t222;
+        let t224 = T::from_f64(0.5) * t220;
+        let t225 = t120
+            * (t123 * (T::from_f64(2.0) * (k[12] * (t123 * (t120 * (t223 + t224))))));
+        let t226 = t89 * t220;
+        let t227 = t2 * t218;
+        let t228 = T::from_f64(2.0) * (t103 * t220);
+        let t229 = t96
+            * (t99 * (T::from_f64(2.0) * (k[12] * (t99 * (t96 * (t224 - t223))))));
+        let t230 = T::from_f64(0.5) * t229;
+        let t231 = T::from_f64(2.0) * (t103 * t222)
+            + T::from_f64(0.8660254037844386) * t229;
+        let t212 = t60 * (k[0] * (t39 * t149 + t43 * t160 - t66 * t165))
+            + t3 * (k[0] * t148 - t166)
             + t2
-                * (t166 + t165
+                * (t170 + t169
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t155 - t153)
-                            - T::from_f64(0.5) * t160));
-        let t209 = t208 * t164;
-        let t210 = t56 * (k[0] * (t35 * t177 + t39 * t190 - t62 * t194))
-            + t3 * (k[0] * t176 - t195)
+                        * (T::from_f64(0.8660254037844386) * (t159 - t157)
+                            - T::from_f64(0.5) * t164));
+        let t213 = t212 * t168;
+        let t214 = t60 * (k[0] * (t39 * t181 + t43 * t194 - t66 * t198))
+            + t3 * (k[0] * t180 - t199)
             + t2
-                * (t197 + t196
+                * (t201 + t200
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t189 - t187)
-                            - T::from_f64(0.5) * t193)) - t167 * t209;
-        let t199 = T::from_f64(1.0) / t198;
-        let t211 = t199 * t210;
-        let t228 = k[35]
-            + (t56
+                        * (T::from_f64(0.8660254037844386) * (t193 - t191)
+                            - T::from_f64(0.5) * t197)) - t171 * t213;
+        let t203 = T::from_f64(1.0) / t202;
+        let t215 = t203 * t214;
+        let t232 = k[35]
+            + (t60
                 * (k[0]
-                    * (t35
+                    * (t39
                         * (t29
-                            * (T::from_f64(2.0) * (t123 * t212)
-                                + (t3 * (k[17] * t214) + k[13] * (t85 * t212) + t3 * k[7]
-                                    + k[28] * t212 + t215)))
-                        + t39
+                            * (T::from_f64(2.0) * (t127 * t216)
+                                + (t3 * (k[17] * t218) + k[13] * (t89 * t216) + t3 * k[7]
+                                    + k[28] * t216 + t219)))
+                        + t43
                             * (t29
-                                * (T::from_f64(2.0) * (t123 * t216)
-                                    - T::from_f64(0.5) * t221
-                                    + (k[13] * (t222 - t32 * (t85 * (t32 * t222)))
-                                        - k[29] * t223 + t2 * k[47] + k[28] * t216
-                                        + (t224 - t226))))
-                        + t217
+                                * (T::from_f64(2.0) * (t127 * t220)
+                                    - T::from_f64(0.5) * t225
+                                    + (k[13] * (t226 - t36 * (t89 * (t36 * t226)))
+                                        - k[29] * t227 + t2 * k[47] + k[28] * t220
+                                        + (t228 - t230))))
+                        + t221
                             * (t29
-                                * (T::from_f64(2.0) * (t123 * t218)
-                                    - T::from_f64(0.8660254037844386) * t221
-                                    + (k[13] * (t85 * t218) - k[26] * t223 + t2 * k[33]
-                                        + k[28] * t218 + t227))))) + k[18] * t214)
-            + t3 * (k[0] * t215 - k[32] * t212)
+                                * (T::from_f64(2.0) * (t127 * t222)
+                                    - T::from_f64(0.8660254037844386) * t225
+                                    + (k[13] * (t89 * t222) - k[26] * t227 + t2 * k[33]
+                                        + k[28] * t222 + t231))))) + k[18] * t218)
+            + t3 * (k[0] * t219 - k[32] * t216)
             + t2
-                * (k[30] * t216 + k[27] * t218
+                * (k[30] * t220 + k[27] * t222
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t226 - t224)
-                            - T::from_f64(0.5) * t227)) - t208 * t209 - t210 * t211;
-        let out_pd3 = t228;
+                        * (T::from_f64(0.8660254037844386) * (t230 - t228)
+                            - T::from_f64(0.5) * t231)) - t212 * t213 - t214 * t215;
+        let out_pd3 = t232;
         if !(out_pd3 > self.tol[6]) {
             return Err(Error::Singular);
         }
-        let out_passive1 = t84;
+        let out_passive1 = t88;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t233 = T::from_f64(-0.8660254037844386) * t46 - t115;
-        let out_passive2 = k[11] - t233 * t233;
+        let t237 = T::from_f64(-0.8660254037844386) * t50 - t119;
+        let out_passive2 = k[11] - t237 * t237;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t234 = T::from_f64(0.8660254037844386) * t52 - t91;
-        let out_passive3 = k[11] - t234 * t234;
+        let t238 = T::from_f64(0.8660254037844386) * t56 - t95;
+        let out_passive3 = k[11] - t238 * t238;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t44 = thd[0] * t43;
-        let t51 = thd[1] * t50;
-        let t58 = thd[2] * t57;
-        let t59 = t40 * t44 - t38 * t51 + t39 * t58;
-        let t60 = t59 * t59;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t36 * t44 + t33 * t51 + t35 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t1 * t66 + t0 * t64;
-        let t70 = thd[0]
-            * (T::from_f64(2.0) * t69 + thd[0] * (k[0] + t1 * t34 + t0 * t37));
-        let t71 = t68 + k[0] * t70;
-        let t72 = t6 * t66;
-        let t73 = T::from_f64(0.8660254037844386) * t59;
-        let t74 = T::from_f64(0.5) * t64;
-        let t75 = thd[1]
-            * (T::from_f64(2.0) * (t72 + t5 * (t73 - t74))
-                + thd[1] * (k[0] + t6 * t47 + t5 * t48));
-        let t76 = t68 + k[0] * t75;
-        let t77 = t3 * t66;
-        let t78 = thd[2]
-            * (T::from_f64(2.0) * (t77 - t2 * (t74 + t73))
-                + thd[2] * (k[0] + t3 * t54 + t2 * t55));
-        let t79 = t68 + k[0] * t78;
-        let t80 = t29 * (t36 * t71 + t33 * t76 + t35 * t79);
-        let t81 = k[7] * t80 - k[8];
-        let t82 = t29 * (t63 * t71 + t61 * t76 - t62 * t79);
-        let t83 = t0 * t82;
-        let t86 = thd[2] * t2;
-        let t87 = t64 - t86 * k[25];
-        let t88 = t59 - t86 * k[23];
-        let t89 = T::from_f64(0.8660254037844386) * t87 - T::from_f64(0.5) * t88;
-        let t93 = T::from_f64(2.0) * t92;
-        let t96 = t95 * t95;
-        let t97 = t89 * t93 * t96;
-        let t98 = k[12] * t97;
-        let t100 = thd[2] * thd[2];
-        let t101 = t3 * t100;
-        let t102 = t82 - k[25] * t101;
-        let t103 = t92 * t89;
-        let t104 = k[12] * (T::from_f64(2.0) * (t95 * t103));
-        let t105 = t89 * (t95 * t104);
-        let t106 = t29 * (t40 * t71 - t38 * t76 + t39 * t79);
-        let t107 = t106 - t101 * k[23];
-        let t108 = t105
-            + t92
-                * (t97 * t104
-                    + t95
+        let t48 = thd[0] * t47;
+        let t55 = thd[1] * t54;
+        let t62 = thd[2] * t61;
+        let t63 = t44 * t48 - t42 * t55 + t43 * t62;
+        let t64 = t63 * t63;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t40 * t48 + t37 * t55 + t39 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t1 * t70 + t0 * t68;
+        let t74 = thd[0]
+            * (T::from_f64(2.0) * t73 + thd[0] * (k[0] + t1 * t38 + t0 * t41));
+        let t75 = t72 + k[0] * t74;
+        let t76 = t6 * t70;
+        let t77 = T::from_f64(0.8660254037844386) * t63;
+        let t78 = T::from_f64(0.5) * t68;
+        let t79 = thd[1]
+            * (T::from_f64(2.0) * (t76 + t5 * (t77 - t78))
+                + thd[1] * (k[0] + t6 * t51 + t5 * t52));
+        let t80 = t72 + k[0] * t79;
+        let t81 = t3 * t70;
+        let t82 = thd[2]
+            * (T::from_f64(2.0) * (t81 - t2 * (t78 + t77))
+                + thd[2] * (k[0] + t3 * t58 + t2 * t59));
+        let t83 = t72 + k[0] * t82;
+        let t84 = t29 * (t40 * t75 + t37 * t80 + t39 * t83);
+        let t85 = k[7] * t84 - k[8];
+        let t86 = t29 * (t67 * t75 + t65 * t80 - t66 * t83);
+        let t87 = t0 * t86;
+        let t90 = thd[2] * t2;
+        let t91 = t68 - t90 * k[25];
+        let t92 = t63 - t90 * k[23];
+        let t93 = T::from_f64(0.8660254037844386) * t91 - T::from_f64(0.5) * t92;
+        let t97 = T::from_f64(2.0) * t96;
+        let t100 = t99 * t99;
+        let t101 = t93 * t97 * t100;
+        let t102 = k[12] * t101;
+        let t104 = thd[2] * thd[2];
+        let t105 = t3 * t104;
+        let t106 = t86 - k[25] * t105;
+        let t107 = t96 * t93;
+        let t108 = k[12] * (T::from_f64(2.0) * (t99 * t107));
+        let t109 = t93 * (t99 * t108);
+        let t110 = t29 * (t44 * t75 - t42 * t80 + t43 * t83);
+        let t111 = t110 - t105 * k[23];
+        let t112 = t109
+            + t96
+                * (t101 * t108
+                    + t99
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t103 * t97
-                                    + t95
-                                        * (t89 * t89
-                                            + t92
-                                                * (T::from_f64(0.8660254037844386) * t102
-                                                    - T::from_f64(0.5) * t107))))));
-        let t109 = k[0] * (thd[2] * t3) + t66;
-        let t110 = t93
-            * (t96 * (k[12] * (t87 * t87 + t88 * t88 + t109 * t109) - t103 * t104));
-        let t111 = thd[1] * t5;
-        let t112 = t64 - t111 * k[25];
-        let t113 = t111 * k[23] + t59;
-        let t114 = T::from_f64(-0.8660254037844386) * t112 - T::from_f64(0.5) * t113;
-        let t117 = T::from_f64(2.0) * t116;
-        let t120 = t119 * t119;
-        let t121 = t114 * t117 * t120;
-        let t122 = k[12] * t121;
-        let t124 = thd[1] * thd[1];
-        let t125 = t6 * t124;
-        let t126 = t82 - k[25] * t125;
-        let t127 = t116 * t114;
-        let t128 = k[12] * (T::from_f64(2.0) * (t119 * t127));
-        let t129 = t114 * (t119 * t128);
-        let t130 = t125 * k[23] + t106;
-        let t131 = t129
-            + t116
-                * (t121 * t128
-                    + t119
+                                * (t107 * t101
+                                    + t99
+                                        * (t93 * t93
+                                            + t96
+                                                * (T::from_f64(0.8660254037844386) * t106
+                                                    - T::from_f64(0.5) * t111))))));
+        let t113 = k[0] * (thd[2] * t3) + t70;
+        let t114 = t97
+            * (t100 * (k[12] * (t91 * t91 + t92 * t92 + t113 * t113) - t107 * t108));
+        let t115 = thd[1] * t5;
+        let t116 = t68 - t115 * k[25];
+        let t117 = t115 * k[23] + t63;
+        let t118 = T::from_f64(-0.8660254037844386) * t116 - T::from_f64(0.5) * t117;
+        let t121 = T::from_f64(2.0) * t120;
+        let t124 = t123 * t123;
+        let t125 = t118 * t121 * t124;
+        let t126 = k[12] * t125;
+        let t128 = thd[1] * thd[1];
+        let t129 = t6 * t128;
+        let t130 = t86 - k[25] * t129;
+        let t131 = t120 * t118;
+        let t132 = k[12] * (T::from_f64(2.0) * (t123 * t131));
+        let t133 = t118 * (t123 * t132);
+        let t134 = t129 * k[23] + t110;
+        let t135 = t133
+            + t120
+                * (t125 * t132
+                    + t123
                         * (k[12]
                             * (T::from_f64(2.0)
-                                * (t127 * t121
-                                    + t119
-                                        * (t114 * t114
-                                            + t116
-                                                * (T::from_f64(-0.8660254037844386) * t126
-                                                    - T::from_f64(0.5) * t130))))));
-        let t132 = k[0] * (thd[1] * t6) + t66;
-        let t133 = t129
-            - t117
-                * (t120
-                    * (k[12] * (t112 * t112 + t113 * t113 + t132 * t132) - t127 * t128));
-        let t134 = thd[0] * thd[0];
-        let t135 = T::from_f64(2.0) * t87 * t98 + t99 * (T::from_f64(2.0) * t102)
-            - T::from_f64(0.8660254037844386) * t108
-            - T::from_f64(0.8660254037844386) * (t110 - t105)
-            + (T::from_f64(2.0) * t112 * t122 + t123 * (T::from_f64(2.0) * t126)
-                + T::from_f64(0.8660254037844386) * t131
-                - T::from_f64(0.8660254037844386) * t133
-                + (k[9] * (t1 * t134) + (k[27] * (t101 + t125) + k[28] * t82)
-                    + t85
+                                * (t131 * t125
+                                    + t123
+                                        * (t118 * t118
+                                            + t120
+                                                * (T::from_f64(-0.8660254037844386) * t130
+                                                    - T::from_f64(0.5) * t134))))));
+        let t136 = k[0] * (thd[1] * t6) + t70;
+        let t137 = t133
+            - t121
+                * (t124
+                    * (k[12] * (t116 * t116 + t117 * t117 + t136 * t136) - t131 * t132));
+        let t138 = thd[0] * thd[0];
+        let t139 = T::from_f64(2.0) * t91 * t102 + t103 * (T::from_f64(2.0) * t106)
+            - T::from_f64(0.8660254037844386) * t112
+            - T::from_f64(0.8660254037844386) * (t114 - t109)
+            + (T::from_f64(2.0) * t116 * t126 + t127 * (T::from_f64(2.0) * t130)
+                + T::from_f64(0.8660254037844386) * t135
+                - T::from_f64(0.8660254037844386) * t137
+                + (k[9] * (t1 * t138) + (k[27] * (t105 + t129) + k[28] * t86)
+                    + t89
                         * (thd[0]
-                            * (thd[0] * t1 * k[17] + k[14] * (t85 * (t32 * (t0 * t59))))
-                            + (k[16] * (t85 * (t32 * (t64 * t59))) + k[13] * t82))))
+                            * (thd[0] * t1 * k[17] + k[14] * (t89 * (t36 * (t0 * t63))))
+                            + (k[16] * (t89 * (t36 * (t68 * t63))) + k[13] * t86))))
             - h_ext[0];
-        let t136 = k[13] * t106;
-        let t137 = T::from_f64(2.0) * t88 * t98 + t99 * (T::from_f64(2.0) * t107)
-            + T::from_f64(0.5) * t108 - T::from_f64(0.5) * (t105 - t110)
-            + (T::from_f64(2.0) * t113 * t122 + t123 * (T::from_f64(2.0) * t130)
-                + T::from_f64(0.5) * t131 - T::from_f64(0.5) * t133
-                + (k[30] * (t101 - t125) + k[28] * t106
-                    + t85
-                        * (t136
-                            + t32
-                                * (t85
-                                    * (t32 * (-t136 - k[16] * (t85 * (t32 * t60)))
-                                        - k[13] * (t65 + t67)
-                                        - thd[0] * (thd[0] * k[18] + k[14] * t69)))))) - h_ext[1];
-        let t138 = T::from_f64(2.0) * t109 * t98
-            + t99 * (T::from_f64(2.0) * (t80 - k[0] * (thd[2] * t86)))
-            + (T::from_f64(2.0) * t132 * t122
-                + t123 * (T::from_f64(2.0) * (t80 - k[0] * (thd[1] * t111)))
-                + (k[31] + k[32] * (t0 * t134 + (t2 * t100 + t5 * t124)) + k[28] * t80
-                    + t85
+        let t140 = k[13] * t110;
+        let t141 = T::from_f64(2.0) * t92 * t102 + t103 * (T::from_f64(2.0) * t111)
+            + T::from_f64(0.5) * t112 - T::from_f64(0.5) * (t109 - t114)
+            + (T::from_f64(2.0) * t117 * t126 + t127 * (T::from_f64(2.0) * t134)
+                + T::from_f64(0.5) * t135 - T::from_f64(0.5) * t137
+                + (k[30] * (t105 - t129) + k[28] * t110
+                    + t89
+                        * (t140
+                            + t36
+                                * (t89
+                                    * (t36 * (-t140 - k[16] * (t89 * (t36 * t64)))
+                                        - k[13] * (t69 + t71)
+                                        - thd[0] * (thd[0] * k[18] + k[14] * t73)))))) - h_ext[1];
+        let t142 = T::from_f64(2.0) * t113 * t102
+            + t103 * (T::from_f64(2.0) * (t84 - k[0] * (thd[2] * t90)))
+            + (T::from_f64(2.0) * t136 * t126
+                + t127 * (T::from_f64(2.0) * (t84 - k[0] * (thd[1] * t115)))
+                + (k[31] + k[32] * (t0 * t138 + (t2 * t104 + t5 * t128)) + k[28] * t84
+                    + t89
                         * (thd[0]
-                            * (k[14] * (t85 * (t32 * (t1 * t59))) - thd[0] * t0 * k[17])
-                            + (k[16] * (t85 * (t32 * (t59 * t66))) + k[13] * t80))))
+                            * (k[14] * (t89 * (t36 * (t1 * t63))) - thd[0] * t0 * k[17])
+                            + (k[16] * (t89 * (t36 * (t63 * t70))) + k[13] * t84))))
             - h_ext[2];
-        let t139 = tau[0]
+        let t143 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t1 * t81 + k[7] * t83
-                    + t85
-                        * (t59 * (t32 * (t85 * (thd[0] * k[15] + k[14] * t69)))
-                            + k[17] * (t83 + t1 * t80))
-                    + t43 * (t63 * t135 + t40 * t137 + t36 * t138)));
-        let t200 = k[33] * t82;
-        let t201 = k[37] * t90;
-        let t202 = k[29] * t32;
-        let t203 = k[36] * t90;
-        let t204 = t5 * t59;
-        let t205 = k[29] * t106;
-        let t206 = k[26] * t82;
-        let t207 = tau[1]
+                + (t1 * t85 + k[7] * t87
+                    + t89
+                        * (t63 * (t36 * (t89 * (thd[0] * k[15] + k[14] * t73)))
+                            + k[17] * (t87 + t1 * t84))
+                    + t47 * (t67 * t139 + t44 * t141 + t40 * t142)));
+        let t204 = k[33] * t86;
+        let t205 = k[37] * t94;
+        let t206 = k[29] * t36;
+        let t207 = k[36] * t94;
+        let t208 = t5 * t63;
+        let t209 = k[29] * t110;
+        let t210 = k[26] * t86;
+        let t211 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t5 * (t200 + k[34] * t106) + t6 * t81
-                    + t175
-                        * (t175
-                            * (t64
+                + (t5 * (t204 + k[34] * t110) + t6 * t85
+                    + t179
+                        * (t179
+                            * (t68
                                 * (t5
-                                    * (t64 * (k[41] * t32 + k[38] * t90)
-                                        + t59 * (k[42] * t32 + k[39] * t90))
-                                    + (thd[1] * (k[40] * t32 + t201)
-                                        + t6 * (t66 * (t202 + t203))))
-                                + t59
-                                    * (t32 * (thd[1] * k[43] + k[44] * t204 + k[26] * t72)
-                                        + t90 * (thd[1] * k[40] + k[45] * t204 + k[29] * t72)))
-                            + (t5 * (t205 - t206) + k[17] * (t6 * t80)))
-                    + t50 * (t61 * t135 - t38 * t137 + t33 * t138))) - t139 * t168;
-        let t229 = t2 * t59;
-        let t230 = T::from_f64(1.0) / t228
+                                    * (t68 * (k[41] * t36 + k[38] * t94)
+                                        + t63 * (k[42] * t36 + k[39] * t94))
+                                    + (thd[1] * (k[40] * t36 + t205)
+                                        + t6 * (t70 * (t206 + t207))))
+                                + t63
+                                    * (t36 * (thd[1] * k[43] + k[44] * t208 + k[26] * t76)
+                                        + t94 * (thd[1] * k[40] + k[45] * t208 + k[29] * t76)))
+                            + (t5 * (t209 - t210) + k[17] * (t6 * t84)))
+                    + t54 * (t65 * t139 - t42 * t141 + t37 * t142))) - t143 * t172;
+        let t233 = t2 * t63;
+        let t234 = T::from_f64(1.0) / t232
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t2 * (t200 + k[47] * t106) + t3 * t81
-                        + t214
-                            * (t214
-                                * (t64
+                    + (t2 * (t204 + k[47] * t110) + t3 * t85
+                        + t218
+                            * (t218
+                                * (t68
                                     * (t2
-                                        * (t64 * (k[44] * t32 + k[38] * t90)
-                                            + t59 * (k[42] * t32 + k[48] * t90))
-                                        + (thd[2] * (t201 + k[49] * t32)
-                                            + t3 * (t66 * (t203 - t202))))
-                                    + t59
-                                        * (t32 * (thd[2] * k[43] + k[41] * t229 + k[26] * t77)
-                                            + t90 * (thd[2] * k[49] + k[45] * t229 - k[29] * t77)))
-                                + (k[17] * (t3 * t80) - t2 * (t206 + t205)))
-                        + t57 * (t39 * t137 - t62 * t135 + t35 * t138))) - t139 * t209
-                - t211 * t207);
-        let t231 = t199 * t207 - t211 * t230;
-        let t232 = t139 * t164 - t168 * t231 - t209 * t230;
-        let out_acc1 = t232;
-        let out_acc2 = t231;
-        let out_acc3 = t230;
+                                        * (t68 * (k[44] * t36 + k[38] * t94)
+                                            + t63 * (k[42] * t36 + k[48] * t94))
+                                        + (thd[2] * (t205 + k[49] * t36)
+                                            + t3 * (t70 * (t207 - t206))))
+                                    + t63
+                                        * (t36 * (thd[2] * k[43] + k[41] * t233 + k[26] * t81)
+                                            + t94 * (thd[2] * k[49] + k[45] * t233 - k[29] * t81)))
+                                + (k[17] * (t3 * t84) - t2 * (t210 + t209)))
+                        + t61 * (t43 * t141 - t66 * t139 + t39 * t142))) - t143 * t213
+                - t215 * t211);
+        let t235 = t203 * t211 - t215 * t234;
+        let t236 = t143 * t168 - t172 * t235 - t213 * t234;
+        let out_acc1 = t236;
+        let out_acc2 = t235;
+        let out_acc3 = t234;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t235 = t68 + k[0] * (t70 + t41 * t232);
-        let t236 = t68 + k[0] * (t75 + t49 * t231);
-        let t237 = t68 + k[0] * (t78 + t56 * t230);
+        let t239 = t72 + k[0] * (t74 + t45 * t236);
+        let t240 = t72 + k[0] * (t79 + t53 * t235);
+        let t241 = t72 + k[0] * (t82 + t60 * t234);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [t90, t32, k[54] * t0 - t37],
-                xd: [t64, t59, t66],
+                x: [t94, t36, k[55] * t0 - t41],
+                xd: [t68, t63, t70],
                 xdd: [
-                    t29 * (t63 * t235 + t61 * t236 + t217 * t237),
-                    t29 * (t40 * t235 + t178 * t236 + t39 * t237),
-                    t29 * (t36 * t235 + t33 * t236 + t35 * t237),
+                    t29 * (t67 * t239 + t65 * t240 + t221 * t241),
+                    t29 * (t44 * t239 + t182 * t240 + t43 * t241),
+                    t29 * (t40 * t239 + t37 * t240 + t39 * t241),
                 ],
             },
         ))
@@ -5375,264 +5408,268 @@ impl<T: Real> PaperForm<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let (t5, t6) = th[1].sin_cos_poly();
+        let (t7, t8) = th[1].sin_cos_poly();
         let t4 = k[21] + t3 * k[23];
-        let t7 = t6 * k[25];
-        let t8 = k[0] * t1;
-        let t9 = k[52] - t8;
-        let t10 = k[21] + t6 * k[23];
-        let t11 = t3 * k[25];
-        let t12 = t9 - t11;
-        let t13 = t4 * (t7 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t18 = k[0] * (t0 - t2);
-        let t16 = k[0] * (t0 - t5);
-        let t21 = t10 * t18 + t4 * t16;
-        let t15 = t9 - t7;
-        let t22 = t16 * t12 - t15 * t18;
-        let t26 = t21 * t21 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t14 = T::from_f64(0.5) / t13;
-        let t17 = t15 * t15 + t10 * t10 + t16 * t16;
-        let t19 = t12 * t12 + t4 * t4 + t18 * t18;
-        let t20 = t14 * -(t4 * t17 + t10 * t19);
-        let t23 = t14 * (t15 * t19 - t12 * t17);
-        let t24 = t21 * t20 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t20 * t20 + t23 * t23 - k[11]);
-        let out_fk_disc = t27;
+        let t9 = t8 * k[25];
+        let t5 = k[0] * t1;
+        let t6 = k[52] - t5;
+        let t11 = k[21] + t8 * k[23];
+        let t14 = t3 * k[25];
+        let t15 = t6 - t14;
+        let t20 = t4 * (t9 - t6) - t11 * t15;
+        let t27 = t20 * t20;
+        let t16 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t23 = t11 * t16 + t4 * t12;
+        let t10 = t6 - t9;
+        let t24 = t12 * t15 - t10 * t16;
+        let t28 = t23 * t23 + t24 * t24 + t27;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t17 = t15 * t15 + t4 * t4 + t16 * t16;
+        let t18 = t4 * t13 + t11 * t17;
+        let t25 = t10 * t17 - t15 * t13;
+        let t19 = -t18;
+        let t29 = t24 * t19 - t23 * t25;
+        let t30 = t27 * (t28 * k[53] - (t18 * t18 + t25 * t25)) - t29 * t29;
+        let out_fk_disc = t30;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t27 * t28;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t21 = T::from_f64(0.5) / t20;
+        let t31 = t30.sqrt();
+        let t32 = t21 * t31;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t29 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t34 = t23 - t22 * t29;
-        let t50 = k[11] - t34 * t34;
-        let out_passive1 = t50;
+        let t26 = t25 * t21;
+        let t22 = t19 * t21;
+        let t33 = (t23 * t22 + t24 * t26 + t32) * (T::from_f64(1.0) / t28);
+        let t38 = t26 - t24 * t33;
+        let t54 = k[11] - t38 * t38;
+        let out_passive1 = t54;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t30 = t21 * t29;
-        let t31 = t20 - t30;
-        let t85 = t31 - t15;
-        let t40 = t34 - t10;
-        let t41 = T::from_f64(0.5) * t40;
-        let t141 = T::from_f64(-0.8660254037844386) * t85 - t41;
-        let out_passive2 = k[11] - t141 * t141;
+        let t34 = t23 * t33;
+        let t35 = t22 - t34;
+        let t89 = t35 - t10;
+        let t44 = t38 - t11;
+        let t45 = T::from_f64(0.5) * t44;
+        let t145 = T::from_f64(-0.8660254037844386) * t89 - t45;
+        let out_passive2 = k[11] - t145 * t145;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t90 = t31 - t12;
-        let t54 = t4 + t34;
-        let t55 = T::from_f64(0.5) * t54;
-        let t142 = T::from_f64(0.8660254037844386) * t90 - t55;
-        let out_passive3 = k[11] - t142 * t142;
+        let t94 = t35 - t15;
+        let t58 = t4 + t38;
+        let t59 = T::from_f64(0.5) * t58;
+        let t146 = T::from_f64(0.8660254037844386) * t94 - t59;
+        let out_passive3 = k[11] - t146 * t146;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t32 = t13 * t29;
-        let t33 = t0 * t31 - t1 * t32;
-        let t35 = t4 * (t30 - t20) - t12 * t34;
-        let t36 = t15 * t34 - t10 * t31;
-        let t37 = t13 - t35 - t36;
-        let t38 = t28 * (T::from_f64(1.0) / t27);
-        let t39 = k[51] + t8 + t31;
-        let t42 = T::from_f64(-0.8660254037844386) * (k[24] + t7 + t39) - t41;
-        let t43 = k[11] - t42 * t42;
-        if !(t43 != T::zero()) {
+        let t36 = t20 * t33;
+        let t37 = t0 * t35 - t1 * t36;
+        let t39 = t4 * (t34 - t22) - t15 * t38;
+        let t40 = t10 * t38 - t11 * t35;
+        let t41 = t20 - t39 - t40;
+        let t42 = t31 * (T::from_f64(1.0) / t30) * (t20 + t20);
+        let t43 = k[51] + t5 + t35;
+        let t46 = T::from_f64(-0.8660254037844386) * (k[24] + t9 + t43) - t45;
+        let t47 = k[11] - t46 * t46;
+        if !(t47 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(1.0) / t43;
-        let t45 = k[12] * t44;
-        let t46 = k[0] * t38;
-        let t47 = t33 * t46;
-        let t48 = t37 * t47;
-        let t49 = T::from_f64(2.0) * (t45 * t48);
-        let t51 = T::from_f64(1.0) / t50;
-        let t52 = k[17] * t51;
-        let t53 = t51 * t48;
-        let t56 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t39) - t55;
-        let t57 = k[11] - t56 * t56;
-        if !(t57 != T::zero()) {
+        let t48 = T::from_f64(1.0) / t47;
+        let t49 = k[12] * t48;
+        let t50 = k[0] * t42;
+        let t51 = t37 * t50;
+        let t52 = t41 * t51;
+        let t53 = T::from_f64(2.0) * (t49 * t52);
+        let t55 = T::from_f64(1.0) / t54;
+        let t56 = k[17] * t55;
+        let t57 = t55 * t52;
+        let t60 = T::from_f64(0.8660254037844386) * (k[24] + t14 + t43) - t59;
+        let t61 = k[11] - t60 * t60;
+        if !(t61 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t58 = T::from_f64(1.0) / t57;
-        let t59 = k[12] * t58;
-        let t60 = T::from_f64(2.0) * (t59 * t48);
-        let t61 = t38 * (t49 + (t1 * t52 + k[13] * t53 + t1 * k[7] + k[28] * t48 + t60));
-        let t62 = t12 * t32 + t18 * t31;
-        let t63 = t16 * t31 + t15 * t32;
-        let t64 = t22 + t62 - t63;
-        let t65 = t64 * t47;
-        let t66 = t18 * t34 - t4 * t32;
-        let t67 = t10 * t32 + t16 * t34;
-        let t68 = t21 - t66 + t67;
-        let t69 = t68 * t47;
-        let t70 = T::from_f64(0.8660254037844386) * t69;
-        let t71 = T::from_f64(0.5) * t65;
-        let t72 = t42
-            * (t44 * (T::from_f64(2.0) * (k[12] * (t44 * (t42 * (t70 + t71))))));
-        let t73 = T::from_f64(2.0) * (t45 * t65) - T::from_f64(0.5) * t72;
-        let t74 = t51 * t65;
-        let t75 = T::from_f64(2.0) * (t59 * t65);
-        let t76 = t56
-            * (t58 * (T::from_f64(2.0) * (k[12] * (t58 * (t56 * (t71 - t70))))));
-        let t77 = T::from_f64(0.5) * t76;
-        let t78 = t38
-            * (t73
-                + (k[13] * (t74 - t34 * (t51 * (t34 * t74))) + k[28] * t65
-                    + (t75 - t77)));
-        let t79 = T::from_f64(2.0) * (t45 * t69);
-        let t80 = T::from_f64(0.8660254037844386) * t72;
-        let t81 = t51 * t69;
-        let t82 = T::from_f64(2.0) * (t59 * t69) + T::from_f64(0.8660254037844386) * t76;
-        let t83 = t38
-            * (t79 - t80 + (k[13] * t81 + t0 * (k[7] + t52) + k[28] * t69 + t82));
-        let t84 = k[32] * t48;
-        let t86 = t5 * (T::from_f64(0.8660254037844386) * t40 - T::from_f64(0.5) * t85)
-            - t6 * (t32 + t16);
-        let t87 = k[27] * t69;
-        let t88 = k[30] * t65;
-        let t89 = t86 * (k[0] * (t35 * t61 - t62 * t78 + t66 * t83))
-            + t6 * (k[0] * t49 - t84)
-            + t5
-                * (t87 - t88
+        let t62 = T::from_f64(1.0) / t61;
+        let t63 = k[12] * t62;
+        let t64 = T::from_f64(2.0) * (t63 * t52);
+        let t65 = t42 * (t53 + (t1 * t56 + k[13] * t57 + t1 * k[7] + k[28] * t52 + t64));
+        let t66 = t15 * t36 + t16 * t35;
+        let t67 = t12 * t35 + t10 * t36;
+        let t68 = t24 + t66 - t67;
+        let t69 = t68 * t51;
+        let t70 = t16 * t38 - t4 * t36;
+        let t71 = t11 * t36 + t12 * t38;
+        let t72 = t23 - t70 + t71;
+        let t73 = t72 * t51;
+        let t74 = T::from_f64(0.8660254037844386) * t73;
+        let t75 = T::from_f64(0.5) * t69;
+        let t76 = t46
+            * (t48 * (T::from_f64(2.0) * (k[12] * (t48 * (t46 * (t74 + t75))))));
+        let t77 = T::from_f64(2.0) * (t49 * t69) - T::from_f64(0.5) * t76;
+        let t78 = t55 * t69;
+        let t79 = T::from_f64(2.0) * (t63 * t69);
+        let t80 = t60
+            * (t62 * (T::from_f64(2.0) * (k[12] * (t62 * (t60 * (t75 - t74))))));
+        let t81 = T::from_f64(0.5) * t80;
+        let t82 = t42
+            * (t77
+                + (k[13] * (t78 - t38 * (t55 * (t38 * t78))) + k[28] * t69
+                    + (t79 - t81)));
+        let t83 = T::from_f64(2.0) * (t49 * t73);
+        let t84 = T::from_f64(0.8660254037844386) * t76;
+        let t85 = t55 * t73;
+        let t86 = T::from_f64(2.0) * (t63 * t73) + T::from_f64(0.8660254037844386) * t80;
+        let t87 = t42
+            * (t83 - t84 + (k[13] * t85 + t0 * (k[7] + t56) + k[28] * t73 + t86));
+        let t88 = k[32] * t52;
+        let t90 = t7 * (T::from_f64(0.8660254037844386) * t44 - T::from_f64(0.5) * t89)
+            - t8 * (t36 + t12);
+        let t91 = k[27] * t73;
+        let t92 = k[30] * t69;
+        let t93 = t90 * (k[0] * (t39 * t65 - t66 * t82 + t70 * t87))
+            + t8 * (k[0] * t53 - t88)
+            + t7
+                * (t91 - t92
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t73
-                            + T::from_f64(0.5) * (t80 - t79)));
-        let t91 = t2 * (T::from_f64(-0.5) * t90 - T::from_f64(0.8660254037844386) * t54)
-            - t3 * (t32 + t18);
-        let t92 = t91 * (k[0] * (t36 * t61 + t63 * t78 - t67 * t83))
-            + t3 * (k[0] * t60 - t84)
+                        * (T::from_f64(0.8660254037844386) * t77
+                            + T::from_f64(0.5) * (t84 - t83)));
+        let t95 = t2 * (T::from_f64(-0.5) * t94 - T::from_f64(0.8660254037844386) * t58)
+            - t3 * (t36 + t16);
+        let t96 = t95 * (k[0] * (t40 * t65 + t67 * t82 - t71 * t87))
+            + t3 * (k[0] * t64 - t88)
             + t2
-                * (t88 + t87
+                * (t92 + t91
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t77 - t75)
-                            - T::from_f64(0.5) * t82));
-        let t93 = t86 * t46;
-        let t94 = t35 * t93;
-        let t95 = T::from_f64(2.0) * (t45 * t94);
-        let t96 = k[11] - T::from_f64(0.7499999999999999) * (t39 * t39);
-        let t97 = T::from_f64(0.25) * t34;
-        let t98 = T::from_f64(0.8660254037844386) * t39;
-        let t99 = t96 - t34 * (t97 + t98);
-        if !(t99 != T::zero()) {
+                        * (T::from_f64(0.8660254037844386) * (t81 - t79)
+                            - T::from_f64(0.5) * t86));
+        let t97 = t90 * t50;
+        let t98 = t39 * t97;
+        let t99 = T::from_f64(2.0) * (t49 * t98);
+        let t100 = k[11] - T::from_f64(0.7499999999999999) * (t43 * t43);
+        let t101 = T::from_f64(0.25) * t38;
+        let t102 = T::from_f64(0.8660254037844386) * t43;
+        let t103 = t100 - t38 * (t101 + t102);
+        if !(t103 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t100 = T::from_f64(1.0) / t99;
-        let t101 = T::from_f64(2.0) * (t59 * t94);
-        let t102 = t38
-            * (t95
-                + (t6 * (k[17] * t100) + k[13] * (t51 * t94) + t6 * k[7] + k[28] * t94
-                    + t101));
-        let t103 = -t62;
-        let t104 = t103 * t93;
-        let t105 = t66 * t93;
-        let t106 = T::from_f64(0.8660254037844386) * t105;
-        let t107 = T::from_f64(0.5) * t104;
-        let t108 = t42
-            * (t44 * (T::from_f64(2.0) * (k[12] * (t44 * (t42 * (t106 + t107))))));
-        let t109 = T::from_f64(2.0) * (t45 * t104) - T::from_f64(0.5) * t108;
-        let t110 = t5 * t100;
-        let t111 = t51 * t104;
-        let t112 = T::from_f64(2.0) * (t59 * t104);
-        let t113 = t56
-            * (t58 * (T::from_f64(2.0) * (k[12] * (t58 * (t56 * (t107 - t106))))));
-        let t114 = T::from_f64(0.5) * t113;
-        let t115 = t38
-            * (t109
-                + (k[29] * t110 + k[13] * (t111 - t34 * (t51 * (t34 * t111)))
-                    + t5 * k[34] + k[28] * t104 + (t112 - t114)));
-        let t116 = T::from_f64(2.0) * (t45 * t105);
-        let t117 = T::from_f64(0.8660254037844386) * t108;
-        let t118 = T::from_f64(2.0) * (t59 * t105)
-            + T::from_f64(0.8660254037844386) * t113;
-        let t119 = t38
-            * (t116 - t117
-                + (k[13] * (t51 * t105) - k[26] * t110 + t5 * k[33] + k[28] * t105
-                    + t118));
-        let t120 = k[32] * t94;
-        let t121 = k[27] * t105;
-        let t122 = k[30] * t104;
-        let t123 = t91 * (k[0] * (t36 * t102 + t63 * t115 - t67 * t119))
-            + t3 * (k[0] * t101 - t120)
+        let t104 = T::from_f64(1.0) / t103;
+        let t105 = T::from_f64(2.0) * (t63 * t98);
+        let t106 = t42
+            * (t99
+                + (t8 * (k[17] * t104) + k[13] * (t55 * t98) + t8 * k[7] + k[28] * t98
+                    + t105));
+        let t107 = -t66;
+        let t108 = t107 * t97;
+        let t109 = t70 * t97;
+        let t110 = T::from_f64(0.8660254037844386) * t109;
+        let t111 = T::from_f64(0.5) * t108;
+        let t112 = t46
+            * (t48 * (T::from_f64(2.0) * (k[12] * (t48 * (t46 * (t110 + t111))))));
+        let t113 = T::from_f64(2.0) * (t49 * t108) - T::from_f64(0.5) * t112;
+        let t114 = t7 * t104;
+        let t115 = t55 * t108;
+        let t116 = T::from_f64(2.0) * (t63 * t108);
+        let t117 = t60
+            * (t62 * (T::from_f64(2.0) * (k[12] * (t62 * (t60 * (t111 - t110))))));
+        let t118 = T::from_f64(0.5) * t117;
+        let t119 = t42
+            * (t113
+                + (k[29] * t114 + k[13] * (t115 - t38 * (t55 * (t38 * t115)))
+                    + t7 * k[34] + k[28] * t108 + (t116 - t118)));
+        let t120 = T::from_f64(2.0) * (t49 * t109);
+        let t121 = T::from_f64(0.8660254037844386) * t112;
+        let t122 = T::from_f64(2.0) * (t63 * t109)
+            + T::from_f64(0.8660254037844386) * t117;
+        let t123 = t42
+            * (t120 - t121
+                + (k[13] * (t55 * t109) - k[26] * t114 + t7 * k[33] + k[28] * t109
+                    + t122));
+        let t124 = k[32] * t98;
+        let t125 = k[27] * t109;
+        let t126 = k[30] * t108;
+        let t127 = t95 * (k[0] * (t40 * t106 + t67 * t119 - t71 * t123))
+            + t3 * (k[0] * t105 - t124)
             + t2
-                * (t122 + t121
+                * (t126 + t125
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t114 - t112)
-                            - T::from_f64(0.5) * t118));
-        let t124 = t91 * t46;
-        let t125 = t36 * t124;
-        let t126 = t96 + t34 * (t98 - t97);
-        if !(t126 != T::zero()) {
+                        * (T::from_f64(0.8660254037844386) * (t118 - t116)
+                            - T::from_f64(0.5) * t122));
+        let t128 = t95 * t50;
+        let t129 = t40 * t128;
+        let t130 = t100 + t38 * (t102 - t101);
+        if !(t130 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t127 = T::from_f64(1.0) / t126;
-        let t128 = T::from_f64(2.0) * (t59 * t125);
-        let t129 = t63 * t124;
-        let t130 = -t67;
-        let t131 = t130 * t124;
-        let t132 = T::from_f64(0.8660254037844386) * t131;
-        let t133 = T::from_f64(0.5) * t129;
-        let t134 = t42
-            * (t44 * (T::from_f64(2.0) * (k[12] * (t44 * (t42 * (t132 + t133))))));
-        let t135 = t51 * t129;
-        let t136 = t2 * t127;
-        let t137 = T::from_f64(2.0) * (t59 * t129);
-        let t138 = t56
-            * (t58 * (T::from_f64(2.0) * (k[12] * (t58 * (t56 * (t133 - t132))))));
-        let t139 = T::from_f64(0.5) * t138;
-        let t140 = T::from_f64(2.0) * (t59 * t131)
-            + T::from_f64(0.8660254037844386) * t138;
+        let t131 = T::from_f64(1.0) / t130;
+        let t132 = T::from_f64(2.0) * (t63 * t129);
+        let t133 = t67 * t128;
+        let t134 = -t71;
+        let t135 = t134 * t128;
+        let t136 = T::from_f64(0.8660254037844386) * t135;
+        let t137 = T::from_f64(0.5) * t133;
+        let t138 = t46
+            * (t48 * (T::from_f64(2.0) * (k[12] * (t48 * (t46 * (t136 + t137))))));
+        let t139 = t55 * t133;
+        let t140 = t2 * t131;
+        let t141 = T::from_f64(2.0) * (t63 * t133);
+        let t142 = t60
+            * (t62 * (T::from_f64(2.0) * (k[12] * (t62 * (t60 * (t137 - t136))))));
+        let t143 = T::from_f64(0.5) * t142;
+        let t144 = T::from_f64(2.0) * (t63 * t135)
+            + T::from_f64(0.8660254037844386) * t142;
         let out_a11 = k[10]
-            + (t33 * (k[0] * (t37 * t61 + t64 * t78 + t68 * t83)) + k[18] * t51)
-            + t1 * (k[17] * t53 - t84) + t0 * (k[17] * t81 + k[9] * t69);
-        let out_a12 = t89;
-        let out_a13 = t92;
-        let out_a21 = t89;
+            + (t37 * (k[0] * (t41 * t65 + t68 * t82 + t72 * t87)) + k[18] * t55)
+            + t1 * (k[17] * t57 - t88) + t0 * (k[17] * t85 + k[9] * t73);
+        let out_a12 = t93;
+        let out_a13 = t96;
+        let out_a21 = t93;
         let out_a22 = k[35]
-            + (t86 * (k[0] * (t35 * t102 + t103 * t115 + t66 * t119)) + k[18] * t100)
-            + t6 * (k[0] * t95 - t120)
-            + t5
-                * (t121 - t122
+            + (t90 * (k[0] * (t39 * t106 + t107 * t119 + t70 * t123)) + k[18] * t104)
+            + t8 * (k[0] * t99 - t124)
+            + t7
+                * (t125 - t126
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * t109
-                            + T::from_f64(0.5) * (t117 - t116)));
-        let out_a23 = t123;
-        let out_a31 = t92;
-        let out_a32 = t123;
+                        * (T::from_f64(0.8660254037844386) * t113
+                            + T::from_f64(0.5) * (t121 - t120)));
+        let out_a23 = t127;
+        let out_a31 = t96;
+        let out_a32 = t127;
         let out_a33 = k[35]
-            + (t91
+            + (t95
                 * (k[0]
-                    * (t36
-                        * (t38
-                            * (T::from_f64(2.0) * (t45 * t125)
-                                + (t3 * (k[17] * t127) + k[13] * (t51 * t125) + t3 * k[7]
-                                    + k[28] * t125 + t128)))
-                        + t63
-                            * (t38
-                                * (T::from_f64(2.0) * (t45 * t129) - T::from_f64(0.5) * t134
-                                    + (k[13] * (t135 - t34 * (t51 * (t34 * t135)))
-                                        - k[29] * t136 + t2 * k[47] + k[28] * t129
-                                        + (t137 - t139))))
-                        + t130
-                            * (t38
-                                * (T::from_f64(2.0) * (t45 * t131)
-                                    - T::from_f64(0.8660254037844386) * t134
-                                    + (k[13] * (t51 * t131) - k[26] * t136 + t2 * k[33]
-                                        + k[28] * t131 + t140))))) + k[18] * t127)
-            + t3 * (k[0] * t128 - k[32] * t125)
+                    * (t40
+                        * (t42
+                            * (T::from_f64(2.0) * (t49 * t129)
+                                + (t3 * (k[17] * t131) + k[13] * (t55 * t129) + t3 * k[7]
+                                    + k[28] * t129 + t132)))
+                        + t67
+                            * (t42
+                                * (T::from_f64(2.0) * (t49 * t133) - T::from_f64(0.5) * t138
+                                    + (k[13] * (t139 - t38 * (t55 * (t38 * t139)))
+                                        - k[29] * t140 + t2 * k[47] + k[28] * t133
+                                        + (t141 - t143))))
+                        + t134
+                            * (t42
+                                * (T::from_f64(2.0) * (t49 * t135)
+                                    - T::from_f64(0.8660254037844386) * t138
+                                    + (k[13] * (t55 * t135) - k[26] * t140 + t2 * k[33]
+                                        + k[28] * t135 + t144))))) + k[18] * t131)
+            + t3 * (k[0] * t132 - k[32] * t129)
             + t2
-                * (k[30] * t129 + k[27] * t131
+                * (k[30] * t133 + k[27] * t135
                     + k[0]
-                        * (T::from_f64(0.8660254037844386) * (t139 - t137)
-                            - T::from_f64(0.5) * t140));
+                        * (T::from_f64(0.8660254037844386) * (t143 - t141)
+                            - T::from_f64(0.5) * t144));
         if !(out_a11.is_finite() && out_a12.is_finite() && out_a13.is_finite()
             && out_a21.is_finite() && out_a22.is_finite() && out_a23.is_finite()
             && out_a31.is_finite() && out_a32.is_finite() && out_a33.is_finite())
@@ -5668,151 +5705,155 @@ impl<T: Real> PaperForm<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t3, t4)] = T::sin_cos_poly_pair(th[2], th[0]);
-        let (t7, t8) = th[1].sin_cos_poly();
+        let (t8, t9) = th[1].sin_cos_poly();
         let t6 = k[21] + t1 * k[23];
-        let t9 = t8 * k[25];
+        let t10 = t9 * k[25];
         let t5 = k[0] * t4;
-        let t10 = k[52] - t5;
-        let t11 = k[21] + t8 * k[23];
+        let t7 = k[52] - t5;
+        let t12 = k[21] + t9 * k[23];
         let t2 = t1 * k[25];
-        let t12 = t10 - t2;
-        let t13 = t6 * (t9 - t10) - t11 * t12;
-        let t28 = t13 * t13;
-        let t16 = k[0] * t3;
-        let t20 = k[0] * t0;
-        let t21 = t16 - t20;
-        let t17 = k[0] * t7;
-        let t18 = t16 - t17;
-        let t24 = t11 * t21 + t6 * t18;
-        let t15 = t10 - t9;
-        let t25 = t18 * t12 - t15 * t21;
-        let t29 = t24 * t24 + t25 * t25 + t28;
-        let out_gram_z = t28 * t29;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t14 = T::from_f64(0.5) / t13;
-        let t19 = t15 * t15 + t11 * t11 + t18 * t18;
-        let t22 = t12 * t12 + t6 * t6 + t21 * t21;
-        let t23 = t14 * -(t6 * t19 + t11 * t22);
-        let t26 = t14 * (t15 * t22 - t12 * t19);
-        let t27 = t24 * t23 + t25 * t26;
-        let t30 = t27 * t27 - t29 * (t23 * t23 + t26 * t26 - k[11]);
-        let out_fk_disc = t30;
+        let t17 = t7 - t2;
+        let t23 = t6 * (t10 - t7) - t12 * t17;
+        let t30 = t23 * t23;
+        let t13 = k[0] * t3;
+        let t18 = k[0] * t0;
+        let t19 = t13 - t18;
+        let t14 = k[0] * t8;
+        let t15 = t13 - t14;
+        let t26 = t12 * t19 + t6 * t15;
+        let t11 = t7 - t10;
+        let t27 = t15 * t17 - t11 * t19;
+        let t31 = t26 * t26 + t27 * t27 + t30;
+        let t16 = t11 * t11 + t12 * t12 + t15 * t15;
+        let t20 = t17 * t17 + t6 * t6 + t19 * t19;
+        let t21 = t6 * t16 + t12 * t20;
+        let t28 = t11 * t20 - t17 * t16;
+        let t22 = -t21;
+        let t32 = t27 * t22 - t26 * t28;
+        let t33 = t30 * (t31 * k[53] - (t21 * t21 + t28 * t28)) - t32 * t32;
+        let out_fk_disc = t33;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t31 = t13.sign() * t30.sqrt();
-        let out_det_phi_x = -t31;
+        let out_gram_z = t30 * t31;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t24 = T::from_f64(0.5) / t23;
+        let t34 = t33.sqrt();
+        let t35 = t24 * t34;
+        let out_det_phi_x = -t35;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t32 = (t27 + t31) * (T::from_f64(1.0) / t29);
-        let t36 = t26 - t25 * t32;
-        let t93 = k[11] - t36 * t36;
-        let out_passive1 = t93;
+        let t29 = t28 * t24;
+        let t25 = t22 * t24;
+        let t36 = (t26 * t25 + t27 * t29 + t35) * (T::from_f64(1.0) / t31);
+        let t40 = t29 - t27 * t36;
+        let t97 = k[11] - t40 * t40;
+        let out_passive1 = t97;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t33 = t24 * t32;
-        let t34 = t23 - t33;
-        let t48 = t34 - t15;
-        let t47 = t36 - t11;
-        let t67 = T::from_f64(0.5) * t47;
-        let t98 = T::from_f64(-0.8660254037844386) * t48 - t67;
-        let out_passive2 = k[11] - t98 * t98;
+        let t37 = t26 * t36;
+        let t38 = t25 - t37;
+        let t52 = t38 - t11;
+        let t51 = t40 - t12;
+        let t71 = T::from_f64(0.5) * t51;
+        let t102 = T::from_f64(-0.8660254037844386) * t52 - t71;
+        let out_passive2 = k[11] - t102 * t102;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t50 = t34 - t12;
-        let t37 = t6 + t36;
-        let t38 = T::from_f64(0.5) * t37;
-        let t99 = T::from_f64(0.8660254037844386) * t50 - t38;
-        let out_passive3 = k[11] - t99 * t99;
+        let t54 = t38 - t17;
+        let t41 = t6 + t40;
+        let t42 = T::from_f64(0.5) * t41;
+        let t103 = T::from_f64(0.8660254037844386) * t54 - t42;
+        let out_passive3 = k[11] - t103 * t103;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t35 = k[51] + t5 + t34;
-        let t39 = T::from_f64(0.8660254037844386) * (k[24] + t2 + t35) - t38;
-        let t40 = k[11] - t39 * t39;
-        if !(t40 != T::zero()) {
+        let t39 = k[51] + t5 + t38;
+        let t43 = T::from_f64(0.8660254037844386) * (k[24] + t2 + t39) - t42;
+        let t44 = k[11] - t43 * t43;
+        if !(t44 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t41 = T::from_f64(1.0) / t40;
-        let t42 = t13 * t32;
-        let t43 = t21 * t36 - t6 * t42;
-        let t44 = t11 * t42 + t18 * t36;
-        let t45 = k[0] * (t31 * (T::from_f64(1.0) / t30));
-        let t46 = thd[0] * ((t3 * t34 - t4 * t42) * t45);
-        let t49 = thd[1]
-            * ((t7 * (T::from_f64(0.8660254037844386) * t47 - T::from_f64(0.5) * t48)
-                - t8 * (t42 + t18)) * t45);
-        let t51 = thd[2]
-            * ((t0 * (T::from_f64(-0.5) * t50 - T::from_f64(0.8660254037844386) * t37)
-                - t1 * (t42 + t21)) * t45);
-        let t52 = (t24 - t43 + t44) * t46 + t43 * t49 - t44 * t51;
-        let t53 = thd[2] * t0;
-        let t54 = t53 * k[25];
-        let t55 = t52 - t54;
-        let t56 = t12 * t42 + t21 * t34;
-        let t57 = t18 * t34 + t15 * t42;
-        let t58 = (t25 + t56 - t57) * t46 - t56 * t49 + t57 * t51;
-        let t59 = t53 * k[23];
-        let t60 = t58 - t59;
-        let t61 = k[0] * (thd[2] * t1);
-        let t62 = t6 * (t33 - t23) - t12 * t36;
-        let t63 = t15 * t36 - t11 * t34;
-        let t64 = (t13 - t62 - t63) * t46 + t62 * t49 + t63 * t51;
-        let t65 = t61 + t64;
-        let t66 = t41
-            * (t39 * (T::from_f64(0.8660254037844386) * t55 - T::from_f64(0.5) * t60));
-        let t68 = T::from_f64(-0.8660254037844386) * (k[24] + t9 + t35) - t67;
-        let t69 = k[11] - t68 * t68;
-        if !(t69 != T::zero()) {
+        let t45 = T::from_f64(1.0) / t44;
+        let t46 = t23 * t36;
+        let t47 = t19 * t40 - t6 * t46;
+        let t48 = t12 * t46 + t15 * t40;
+        let t49 = k[0] * (t34 * (T::from_f64(1.0) / t33) * (t23 + t23));
+        let t50 = thd[0] * ((t3 * t38 - t4 * t46) * t49);
+        let t53 = thd[1]
+            * ((t8 * (T::from_f64(0.8660254037844386) * t51 - T::from_f64(0.5) * t52)
+                - t9 * (t46 + t15)) * t49);
+        let t55 = thd[2]
+            * ((t0 * (T::from_f64(-0.5) * t54 - T::from_f64(0.8660254037844386) * t41)
+                - t1 * (t46 + t19)) * t49);
+        let t56 = (t26 - t47 + t48) * t50 + t47 * t53 - t48 * t55;
+        let t57 = thd[2] * t0;
+        let t58 = t57 * k[25];
+        let t59 = t56 - t58;
+        let t60 = t17 * t46 + t19 * t38;
+        let t61 = t15 * t38 + t11 * t46;
+        let t62 = (t27 + t60 - t61) * t50 - t60 * t53 + t61 * t55;
+        let t63 = t57 * k[23];
+        let t64 = t62 - t63;
+        let t65 = k[0] * (thd[2] * t1);
+        let t66 = t6 * (t37 - t25) - t17 * t40;
+        let t67 = t11 * t40 - t12 * t38;
+        let t68 = (t23 - t66 - t67) * t50 + t66 * t53 + t67 * t55;
+        let t69 = t65 + t68;
+        let t70 = t45
+            * (t43 * (T::from_f64(0.8660254037844386) * t59 - T::from_f64(0.5) * t64));
+        let t72 = T::from_f64(-0.8660254037844386) * (k[24] + t10 + t39) - t71;
+        let t73 = k[11] - t72 * t72;
+        if !(t73 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t70 = T::from_f64(1.0) / t69;
-        let t71 = thd[1] * t7;
-        let t72 = t71 * k[25];
-        let t73 = t52 - t72;
-        let t74 = t71 * k[23];
-        let t75 = t74 + t58;
-        let t76 = k[0] * (thd[1] * t8);
-        let t77 = t76 + t64;
-        let t78 = t70
-            * (t68 * (T::from_f64(-0.8660254037844386) * t73 - T::from_f64(0.5) * t75));
-        let t79 = t58 * t58;
-        let t80 = k[0] * (thd[0] * t3);
-        let t81 = t80 + t52;
-        let t82 = k[69] * t81 - t80;
-        let t83 = k[69] * t58;
-        let t84 = k[0] * (thd[0] * t4);
-        let t85 = t84 + t64;
-        let t86 = k[69] * t85 - t84;
-        let t87 = t72 + k[69] * t73;
-        let t88 = k[69] * t75 - t74;
-        let t89 = k[69] * t77 - t76;
-        let t90 = t54 + k[69] * t55;
-        let t91 = t59 + k[69] * t60;
-        let t92 = k[69] * t65 - t61;
-        let t94 = T::from_f64(1.0) / t93;
-        let t95 = t94 * (t36 * t58);
-        let t96 = t16 + t42;
-        let t97 = -t96;
-        let out_kinetic = k[12] * (t41 * (t55 * t55 + t60 * t60 + t65 * t65) - t66 * t66)
-            + (k[12] * (t70 * (t73 * t73 + t75 * t75 + t77 * t77) - t78 * t78)
-                + (thd[2] * (thd[2] * k[65])
-                    + (thd[1] * (thd[1] * k[65])
-                        + (thd[0] * (thd[0] * k[65])
-                            + k[67] * (t79 + t52 * t52 + t64 * t64)))
-                    + k[68] * (t82 * t82 + t83 * t83 + t86 * t86)
-                    + k[68] * (t87 * t87 + t88 * t88 + t89 * t89)
-                    + k[68] * (t90 * t90 + t91 * t91 + t92 * t92)
-                    + k[12] * (t94 * (t79 + t81 * t81 + t85 * t85) - t95 * t95)));
-        let out_potential = k[63]
-            * (k[66] * t97 - k[64] * t3 + k[62] * (k[69] * (t16 - t96) - t16)
-                - k[64] * t7 + k[62] * (k[69] * (t17 + t97) - t17) - k[64] * t0
-                + k[62] * (k[69] * (t20 + t97) - t20));
+        let t74 = T::from_f64(1.0) / t73;
+        let t75 = thd[1] * t8;
+        let t76 = t75 * k[25];
+        let t77 = t56 - t76;
+        let t78 = t75 * k[23];
+        let t79 = t78 + t62;
+        let t80 = k[0] * (thd[1] * t9);
+        let t81 = t80 + t68;
+        let t82 = t74
+            * (t72 * (T::from_f64(-0.8660254037844386) * t77 - T::from_f64(0.5) * t79));
+        let t83 = t62 * t62;
+        let t84 = k[0] * (thd[0] * t3);
+        let t85 = t84 + t56;
+        let t86 = k[70] * t85 - t84;
+        let t87 = k[70] * t62;
+        let t88 = k[0] * (thd[0] * t4);
+        let t89 = t88 + t68;
+        let t90 = k[70] * t89 - t88;
+        let t91 = t76 + k[70] * t77;
+        let t92 = k[70] * t79 - t78;
+        let t93 = k[70] * t81 - t80;
+        let t94 = t58 + k[70] * t59;
+        let t95 = t63 + k[70] * t64;
+        let t96 = k[70] * t69 - t65;
+        let t98 = T::from_f64(1.0) / t97;
+        let t99 = t98 * (t40 * t62);
+        let t100 = t13 + t46;
+        let t101 = -t100;
+        let out_kinetic = k[12] * (t45 * (t59 * t59 + t64 * t64 + t69 * t69) - t70 * t70)
+            + (k[12] * (t74 * (t77 * t77 + t79 * t79 + t81 * t81) - t82 * t82)
+                + (thd[2] * (thd[2] * k[66])
+                    + (thd[1] * (thd[1] * k[66])
+                        + (thd[0] * (thd[0] * k[66])
+                            + k[68] * (t83 + t56 * t56 + t68 * t68)))
+                    + k[69] * (t86 * t86 + t87 * t87 + t90 * t90)
+                    + k[69] * (t91 * t91 + t92 * t92 + t93 * t93)
+                    + k[69] * (t94 * t94 + t95 * t95 + t96 * t96)
+                    + k[12] * (t98 * (t83 + t85 * t85 + t89 * t89) - t99 * t99)));
+        let out_potential = k[64]
+            * (k[67] * t101 - k[65] * t3 + k[63] * (k[70] * (t13 - t100) - t13)
+                - k[65] * t8 + k[63] * (k[70] * (t14 + t101) - t14) - k[65] * t0
+                + k[63] * (k[70] * (t18 + t101) - t18));
         if !(out_kinetic.is_finite() && out_potential.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -5846,373 +5887,385 @@ impl<T: Real> PaperForm<T> {
         let t11 = t1 * k[25];
         let t12 = t9 - t11;
         let t13 = t2 * (t5 - t9) - t10 * t12;
-        let t25 = t13 * t13;
-        let t18 = k[0] * (t6 - t0);
-        let t16 = k[0] * (t6 - t3);
-        let t21 = t10 * t18 + t2 * t16;
-        let t15 = t9 - t5;
-        let t22 = t16 * t12 - t15 * t18;
-        let t26 = t21 * t21 + t22 * t22 + t25;
-        let out_gram_z = t25 * t26;
-        if !(out_gram_z.abs() > self.tol[3]) {
-            return Err(Error::Singular);
-        }
-        let t14 = T::from_f64(0.5) / t13;
-        let t17 = t15 * t15 + t10 * t10 + t16 * t16;
-        let t19 = t12 * t12 + t2 * t2 + t18 * t18;
-        let t20 = t14 * -(t2 * t17 + t10 * t19);
-        let t23 = t14 * (t15 * t19 - t12 * t17);
-        let t24 = t21 * t20 + t22 * t23;
-        let t27 = t24 * t24 - t26 * (t20 * t20 + t23 * t23 - k[11]);
-        let out_fk_disc = t27;
+        let t27 = t13 * t13;
+        let t17 = k[0] * (t6 - t0);
+        let t15 = k[0] * (t6 - t3);
+        let t23 = t10 * t17 + t2 * t15;
+        let t14 = t9 - t5;
+        let t24 = t15 * t12 - t14 * t17;
+        let t28 = t23 * t23 + t24 * t24 + t27;
+        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
+        let t18 = t12 * t12 + t2 * t2 + t17 * t17;
+        let t19 = t2 * t16 + t10 * t18;
+        let t25 = t14 * t18 - t12 * t16;
+        let t20 = -t19;
+        let t29 = t24 * t20 - t23 * t25;
+        let t30 = t27 * (t28 * k[53] - (t19 * t19 + t25 * t25)) - t29 * t29;
+        let out_fk_disc = t30;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t28 = t13.sign() * t27.sqrt();
-        let out_det_phi_x = -t28;
+        let out_gram_z = t27 * t28;
+        if !(out_gram_z.abs() > self.tol[3]) {
+            return Err(Error::Singular);
+        }
+        let t21 = T::from_f64(0.5) / t13;
+        let t31 = t30.sqrt();
+        let t32 = t21 * t31;
+        let out_det_phi_x = -t32;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t29 = (t24 + t28) * (T::from_f64(1.0) / t26);
-        let t31 = t23 - t22 * t29;
-        let t141 = k[11] - t31 * t31;
-        let out_passive1 = t141;
+        let t26 = t25 * t21;
+        let t22 = t20 * t21;
+        let t33 = (t23 * t22 + t24 * t26 + t32) * (T::from_f64(1.0) / t28);
+        let t35 = t26 - t24 * t33;
+        let t151 = k[11] - t35 * t35;
+        let out_passive1 = t151;
         if !(out_passive1 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t30 = t20 - t21 * t29;
-        let t46 = t30 - t15;
-        let t45 = t31 - t10;
-        let t117 = T::from_f64(0.5) * t45;
-        let t270 = T::from_f64(-0.8660254037844386) * t46 - t117;
-        let out_passive2 = k[11] - t270 * t270;
+        let t34 = t22 - t23 * t33;
+        let t50 = t34 - t14;
+        let t49 = t35 - t10;
+        let t124 = T::from_f64(0.5) * t49;
+        let t280 = T::from_f64(-0.8660254037844386) * t50 - t124;
+        let out_passive2 = k[11] - t280 * t280;
         if !(out_passive2 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t52 = t30 - t12;
-        let t53 = t2 + t31;
-        let t89 = T::from_f64(0.5) * t53;
-        let t271 = T::from_f64(0.8660254037844386) * t52 - t89;
-        let out_passive3 = k[11] - t271 * t271;
+        let t56 = t34 - t12;
+        let t57 = t2 + t35;
+        let t93 = T::from_f64(0.5) * t57;
+        let t281 = T::from_f64(0.8660254037844386) * t56 - t93;
+        let out_passive3 = k[11] - t281 * t281;
         if !(out_passive3 > self.tol[2]) {
             return Err(Error::Singular);
         }
-        let t32 = -(t2 * t30 + t12 * t31);
-        let t33 = t15 * t31 - t10 * t30;
-        let t34 = t13 - t32 - t33;
-        let t35 = t13 * t29;
-        let t36 = t6 * t30 - t7 * t35;
-        let t37 = t28 * (T::from_f64(1.0) / t27);
-        let t38 = k[0] * t37;
-        let t39 = t36 * t38;
-        let t40 = t34 * t39;
-        let t41 = t12 * t35 + t18 * t30;
-        let t42 = t16 * t30 + t15 * t35;
-        let t43 = t22 + t41 - t42;
-        let t44 = s.thd[0] * t39;
-        let t47 = T::from_f64(0.8660254037844386) * t45 - T::from_f64(0.5) * t46;
-        let t48 = t35 + t16;
-        let t49 = t3 * t47 - t4 * t48;
-        let t50 = t49 * t38;
-        let t51 = s.thd[1] * t50;
-        let t54 = T::from_f64(-0.5) * t52 - T::from_f64(0.8660254037844386) * t53;
-        let t55 = t35 + t18;
-        let t56 = t0 * t54 - t1 * t55;
-        let t57 = t56 * t38;
-        let t58 = s.thd[2] * t57;
-        let t59 = t43 * t44 - t41 * t51 + t42 * t58;
-        let t60 = t59 * t59;
-        let t61 = t18 * t31 - t2 * t35;
-        let t62 = t10 * t35 + t16 * t31;
-        let t63 = t21 - t61 + t62;
-        let t64 = t63 * t44 + t61 * t51 - t62 * t58;
-        let t65 = t64 * t64;
-        let t66 = t34 * t44 + t32 * t51 + t33 * t58;
-        let t67 = t66 * t66;
-        let t68 = t60 + t65 + t67;
-        let t69 = t7 * t66 + t6 * t64;
-        let t70 = t68
+        let t36 = -(t2 * t34 + t12 * t35);
+        let t37 = t14 * t35 - t10 * t34;
+        let t38 = t13 - t36 - t37;
+        let t39 = t13 * t33;
+        let t40 = t6 * t34 - t7 * t39;
+        let t41 = t31 * (T::from_f64(1.0) / t30) * (t13 + t13);
+        let t42 = k[0] * t41;
+        let t43 = t40 * t42;
+        let t44 = t38 * t43;
+        let t45 = t12 * t39 + t17 * t34;
+        let t46 = t15 * t34 + t14 * t39;
+        let t47 = t24 + t45 - t46;
+        let t48 = s.thd[0] * t43;
+        let t51 = T::from_f64(0.8660254037844386) * t49 - T::from_f64(0.5) * t50;
+        let t52 = t39 + t15;
+        let t53 = t3 * t51 - t4 * t52;
+        let t54 = t53 * t42;
+        let t55 = s.thd[1] * t54;
+        let t58 = T::from_f64(-0.5) * t56 - T::from_f64(0.8660254037844386) * t57;
+        let t59 = t39 + t17;
+        let t60 = t0 * t58 - t1 * t59;
+        let t61 = t60 * t42;
+        let t62 = s.thd[2] * t61;
+        let t63 = t47 * t48 - t45 * t55 + t46 * t62;
+        let t64 = t63 * t63;
+        let t65 = t17 * t35 - t2 * t39;
+        let t66 = t10 * t39 + t15 * t35;
+        let t67 = t23 - t65 + t66;
+        let t68 = t67 * t48 + t65 * t55 - t66 * t62;
+        let t69 = t68 * t68;
+        let t70 = t38 * t48 + t36 * t55 + t37 * t62;
+        let t71 = t70 * t70;
+        let t72 = t64 + t69 + t71;
+        let t73 = t7 * t70 + t6 * t68;
+        let t74 = t72
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * t69 + s.thd[0] * (k[0] + t7 * t30 + t6 * t35))
-                    + s.thdd[0] * t36);
-        let t71 = t4 * t66;
-        let t72 = T::from_f64(0.8660254037844386) * t59;
-        let t73 = T::from_f64(0.5) * t64;
-        let t74 = t68
+                    * (T::from_f64(2.0) * t73 + s.thd[0] * (k[0] + t7 * t34 + t6 * t39))
+                    + s.thdd[0] * t40);
+        let t75 = t4 * t70;
+        let t76 = T::from_f64(0.8660254037844386) * t63;
+        let t77 = T::from_f64(0.5) * t68;
+        let t78 = t72
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t71 + t3 * (t72 - t73))
-                        + s.thd[1] * (k[0] + t4 * t47 + t3 * t48)) + s.thdd[1] * t49);
-        let t75 = t1 * t66;
-        let t76 = t68
+                    * (T::from_f64(2.0) * (t75 + t3 * (t76 - t77))
+                        + s.thd[1] * (k[0] + t4 * t51 + t3 * t52)) + s.thdd[1] * t53);
+        let t79 = t1 * t70;
+        let t80 = t72
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t75 - t0 * (t73 + t72))
-                        + s.thd[2] * (k[0] + t1 * t54 + t0 * t55)) + s.thdd[2] * t56);
-        let t77 = t37 * (t34 * t70 + t32 * t74 + t33 * t76);
-        let t78 = t37 * (t43 * t70 - t41 * t74 + t42 * t76);
-        let t79 = t43 * t39;
-        let t80 = t37 * (t63 * t70 + t61 * t74 - t62 * t76);
-        let t81 = t63 * t39;
-        let t82 = t77 * t40 + t78 * t79 + t80 * t81;
-        let t83 = k[63] * t40 + T::from_f64(0.5) * (T::from_f64(2.0) * t82);
-        let t84 = s.thd[2] * t0;
-        let t85 = t64 - t84 * k[25];
-        let t86 = t59 - t84 * k[23];
-        let t87 = T::from_f64(0.8660254037844386) * t85 - T::from_f64(0.5) * t86;
-        let t88 = k[51] + t8 + t30;
-        let t90 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t88) - t89;
-        let t91 = T::from_f64(2.0) * t90;
-        let t92 = k[11] - t90 * t90;
-        if !(t92 != T::zero()) {
+                    * (T::from_f64(2.0) * (t79 - t0 * (t77 + t76))
+                        + s.thd[2] * (k[0] + t1 * t58 + t0 * t59)) + s.thdd[2] * t60);
+        let t81 = t41 * (t38 * t74 + t36 * t78 + t37 * t80);
+        let t82 = t41 * (t47 * t74 - t45 * t78 + t46 * t80);
+        let t83 = t47 * t43;
+        let t84 = t41 * (t67 * t74 + t65 * t78 - t66 * t80);
+        let t85 = t67 * t43;
+        let t86 = t81 * t44 + t82 * t83 + t84 * t85;
+        let t87 = k[64] * t44 + T::from_f64(0.5) * (T::from_f64(2.0) * t86);
+        let t88 = s.thd[2] * t0;
+        let t89 = t68 - t88 * k[25];
+        let t90 = t63 - t88 * k[23];
+        let t91 = T::from_f64(0.8660254037844386) * t89 - T::from_f64(0.5) * t90;
+        let t92 = k[51] + t8 + t34;
+        let t94 = T::from_f64(0.8660254037844386) * (k[24] + t11 + t92) - t93;
+        let t95 = T::from_f64(2.0) * t94;
+        let t96 = k[11] - t94 * t94;
+        if !(t96 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t93 = T::from_f64(1.0) / t92;
-        let t94 = t93 * t93;
-        let t95 = t87 * t91 * t94;
-        let t96 = T::from_f64(2.0) * t85;
-        let t97 = T::from_f64(2.0) * t86;
-        let t98 = k[0] * (s.thd[2] * t1) + t66;
-        let t99 = T::from_f64(2.0) * t98;
-        let t100 = s.thd[2] * s.thd[2];
-        let t101 = s.thdd[2] * t0 + t1 * t100;
-        let t102 = t80 - k[25] * t101;
-        let t103 = t78 - t101 * k[23];
-        let t104 = T::from_f64(2.0)
-            * (t90 * t87 * t95
-                + t93
-                    * (t87 * t87
-                        + t90
-                            * (T::from_f64(0.8660254037844386) * t102
-                                - T::from_f64(0.5) * t103)));
-        let t105 = T::from_f64(0.5) * t79;
-        let t106 = T::from_f64(0.8660254037844386) * t81;
-        let t107 = t105 - t106;
-        let t108 = T::from_f64(2.0) * t102;
-        let t109 = T::from_f64(2.0) * t103;
-        let t110 = s.thdd[2] * t1;
-        let t111 = T::from_f64(2.0) * (k[0] * (t110 - s.thd[2] * t84) + t77);
-        let t112 = t85 * t85 + t86 * t86 + t98 * t98;
-        let t113 = s.thd[1] * t3;
-        let t114 = t64 - t113 * k[25];
-        let t115 = t113 * k[23] + t59;
-        let t116 = T::from_f64(-0.8660254037844386) * t114 - T::from_f64(0.5) * t115;
-        let t118 = T::from_f64(-0.8660254037844386) * (k[24] + t5 + t88) - t117;
-        let t119 = T::from_f64(2.0) * t118;
-        let t120 = k[11] - t118 * t118;
-        if !(t120 != T::zero()) {
+        let t97 = T::from_f64(1.0) / t96;
+        let t98 = t97 * t97;
+        let t99 = t91 * t95 * t98;
+        let t100 = T::from_f64(2.0) * t89;
+        let t101 = T::from_f64(2.0) * t90;
+        let t102 = k[0] * (s.thd[2] * t1) + t70;
+        let t103 = T::from_f64(2.0) * t102;
+        let t104 = t94 * t91;
+        let t105 = s.thd[2] * s.thd[2];
+        let t106 = s.thdd[2] * t0 + t1 * t105;
+        let t107 = t84 - k[25] * t106;
+        let t108 = t82 - t106 * k[23];
+        let t109 = T::from_f64(2.0)
+            * (t104 * t99
+                + t97
+                    * (t91 * t91
+                        + t94
+                            * (T::from_f64(0.8660254037844386) * t107
+                                - T::from_f64(0.5) * t108)));
+        let t110 = T::from_f64(0.5) * t83;
+        let t111 = T::from_f64(0.8660254037844386) * t85;
+        let t112 = t110 - t111;
+        let t113 = t94 * t112;
+        let t114 = T::from_f64(2.0) * t107;
+        let t115 = T::from_f64(2.0) * t108;
+        let t116 = s.thdd[2] * t1;
+        let t117 = T::from_f64(2.0) * (k[0] * (t116 - s.thd[2] * t88) + t81);
+        let t118 = t89 * t89 + t90 * t90 + t102 * t102;
+        let t119 = t98 * (t95 * t112);
+        let t120 = s.thd[1] * t3;
+        let t121 = t68 - t120 * k[25];
+        let t122 = t120 * k[23] + t63;
+        let t123 = T::from_f64(-0.8660254037844386) * t121 - T::from_f64(0.5) * t122;
+        let t125 = T::from_f64(-0.8660254037844386) * (k[24] + t5 + t92) - t124;
+        let t126 = T::from_f64(2.0) * t125;
+        let t127 = k[11] - t125 * t125;
+        if !(t127 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t121 = T::from_f64(1.0) / t120;
-        let t122 = t121 * t121;
-        let t123 = t116 * t119 * t122;
-        let t124 = T::from_f64(2.0) * t114;
-        let t125 = T::from_f64(2.0) * t115;
-        let t126 = k[0] * (s.thd[1] * t4) + t66;
-        let t127 = T::from_f64(2.0) * t126;
-        let t128 = s.thdd[1] * t3;
-        let t129 = s.thd[1] * s.thd[1];
-        let t130 = t4 * t129;
-        let t131 = t128 + t130;
-        let t132 = t80 - k[25] * t131;
-        let t133 = k[23] * t131 + t78;
-        let t134 = T::from_f64(2.0)
-            * (t118 * t116 * t123
-                + t121
-                    * (t116 * t116
-                        + t118
-                            * (T::from_f64(-0.8660254037844386) * t132
-                                - T::from_f64(0.5) * t133)));
-        let t135 = t106 + t105;
-        let t136 = T::from_f64(2.0) * t132;
-        let t137 = T::from_f64(2.0) * t133;
-        let t138 = s.thdd[1] * t4;
-        let t139 = T::from_f64(2.0) * (k[0] * (t138 - s.thd[1] * t113) + t77);
-        let t140 = t114 * t114 + t115 * t115 + t126 * t126;
-        let t142 = T::from_f64(1.0) / t141;
-        let t143 = t142 * t79;
-        let t144 = t142 * (t31 * t143);
-        let t145 = s.thd[0] * t144;
-        let t146 = t142 * (t31 * t60);
-        let t147 = t31 * t144;
-        let t148 = t146 * t147;
-        let t149 = s.thdd[0] * t7;
-        let t150 = t142 * t40;
-        let t151 = s.thd[0] * t6;
-        let t152 = s.thd[0] * t150;
-        let t153 = s.thdd[0] * t6;
-        let t154 = t142 * t81;
-        let t155 = s.thd[0] * t7;
-        let t156 = s.thd[0] * t154;
-        let t157 = t65 + t67;
-        let t158 = t6 * t80 + t7 * t77;
-        let t159 = t142 * (t31 * (t59 * t66));
-        let t160 = t142 * (t31 * (t64 * t59));
-        let t161 = t142 * (t31 * (t59 * t142));
-        let t162 = t142 * (t31 * (t7 * t59));
-        let t163 = t142 * (t31 * (t6 * t59));
-        let t164 = t128 + (t101 + t130);
-        let t165 = t164 * t81;
-        let t166 = s.thd[0] * s.thd[0];
-        let t167 = t153 + t7 * t166;
-        let t168 = s.thdd[0] * k[0] + t167 * t81;
-        let t169 = t101 - t130 - t128;
-        let t170 = t169 * t79;
-        let t171 = t0 * t100 - t110 + t3 * t129 - t138 + t6 * t166 - t149;
-        let t172 = t171 * t40;
-        let t173 = k[0] * t158;
-        let t174 = t82 + (t82 + (t82 + t173));
-        let t175 = t32 * t50;
-        let t176 = -t41 * t50;
-        let t177 = t61 * t50;
-        let t178 = t77 * t175 + t78 * t176 + t80 * t177;
-        let t179 = k[63] * t175 + T::from_f64(0.5) * (T::from_f64(2.0) * t178);
-        let t180 = T::from_f64(0.5) * t176;
-        let t181 = T::from_f64(0.8660254037844386) * t177;
-        let t182 = t180 - t181;
-        let t183 = t181 + t180;
-        let t184 = k[11] - T::from_f64(0.7499999999999999) * (t88 * t88);
-        let t185 = T::from_f64(0.25) * t31;
-        let t186 = T::from_f64(0.8660254037844386) * t88;
-        let t187 = t184 - t31 * (t185 + t186);
-        if !(t187 != T::zero()) {
+        let t128 = T::from_f64(1.0) / t127;
+        let t129 = t128 * t128;
+        let t130 = t123 * t126 * t129;
+        let t131 = T::from_f64(2.0) * t121;
+        let t132 = T::from_f64(2.0) * t122;
+        let t133 = k[0] * (s.thd[1] * t4) + t70;
+        let t134 = T::from_f64(2.0) * t133;
+        let t135 = t125 * t123;
+        let t136 = s.thdd[1] * t3;
+        let t137 = s.thd[1] * s.thd[1];
+        let t138 = t4 * t137;
+        let t139 = t136 + t138;
+        let t140 = t84 - k[25] * t139;
+        let t141 = k[23] * t139 + t82;
+        let t142 = T::from_f64(2.0)
+            * (t135 * t130
+                + t128
+                    * (t123 * t123
+                        + t125
+                            * (T::from_f64(-0.8660254037844386) * t140
+                                - T::from_f64(0.5) * t141)));
+        let t143 = t111 + t110;
+        let t144 = t125 * t143;
+        let t145 = T::from_f64(2.0) * t140;
+        let t146 = T::from_f64(2.0) * t141;
+        let t147 = s.thdd[1] * t4;
+        let t148 = T::from_f64(2.0) * (k[0] * (t147 - s.thd[1] * t120) + t81);
+        let t149 = t121 * t121 + t122 * t122 + t133 * t133;
+        let t150 = t129 * (t126 * t143);
+        let t152 = T::from_f64(1.0) / t151;
+        let t153 = t152 * t83;
+        let t154 = t152 * (t35 * t153);
+        let t155 = s.thd[0] * t154;
+        let t156 = t152 * (t35 * t64);
+        let t157 = t35 * t154;
+        let t158 = t156 * t157;
+        let t159 = s.thdd[0] * t7;
+        let t160 = t152 * t44;
+        let t161 = s.thd[0] * t6;
+        let t162 = s.thd[0] * t160;
+        let t163 = s.thdd[0] * t6;
+        let t164 = t152 * t85;
+        let t165 = s.thd[0] * t7;
+        let t166 = s.thd[0] * t164;
+        let t167 = t69 + t71;
+        let t168 = t6 * t84 + t7 * t81;
+        let t169 = t152 * (t35 * (t63 * t70));
+        let t170 = t152 * (t35 * (t68 * t63));
+        let t171 = t152 * (t35 * (t63 * t152));
+        let t172 = t152 * (t35 * (t7 * t63));
+        let t173 = t152 * (t35 * (t6 * t63));
+        let t174 = t136 + (t106 + t138);
+        let t175 = t174 * t85;
+        let t176 = s.thd[0] * s.thd[0];
+        let t177 = t163 + t7 * t176;
+        let t178 = s.thdd[0] * k[0] + t177 * t85;
+        let t179 = t106 - t138 - t136;
+        let t180 = t179 * t83;
+        let t181 = t0 * t105 - t116 + t3 * t137 - t147 + t6 * t176 - t159;
+        let t182 = t181 * t44;
+        let t183 = k[0] * t168;
+        let t184 = t86 + (t86 + (t86 + t183));
+        let t185 = t36 * t54;
+        let t186 = -t45 * t54;
+        let t187 = t65 * t54;
+        let t188 = t81 * t185 + t82 * t186 + t84 * t187;
+        let t189 = k[64] * t185 + T::from_f64(0.5) * (T::from_f64(2.0) * t188);
+        let t190 = T::from_f64(0.5) * t186;
+        let t191 = T::from_f64(0.8660254037844386) * t187;
+        let t192 = t190 - t191;
+        let t193 = t191 + t190;
+        let t194 = k[11] - T::from_f64(0.7499999999999999) * (t92 * t92);
+        let t195 = T::from_f64(0.25) * t35;
+        let t196 = T::from_f64(0.8660254037844386) * t92;
+        let t197 = t194 - t35 * (t195 + t196);
+        if !(t197 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t188 = T::from_f64(1.0) / t187;
-        let t189 = k[0] * (s.thdd[1] * t188);
-        let t190 = t188 * t188;
-        let t191 = t59 * t190;
-        let t192 = t31 * t191;
-        let t193 = k[0] * (s.thd[1] * t192);
-        let t194 = t3 * t59;
-        let t195 = t64 * t190;
-        let t196 = t3 * t195;
-        let t197 = t59 * t196;
-        let t198 = k[0] * (t31 * t197);
-        let t199 = s.thd[1] * t195;
-        let t200 = k[0] * (t88 * t199);
-        let t201 = k[0] * (t88 * t197);
-        let t202 = t66 * (t4 * t195);
-        let t203 = t64 * t196;
-        let t204 = t88 * t191;
-        let t205 = k[0] * (t31 * t199 + s.thd[1] * t204);
-        let t206 = t142 * t176;
-        let t207 = t142 * (t31 * t206);
-        let t208 = s.thd[0] * t207;
-        let t209 = t31 * t207;
-        let t210 = t146 * t209;
-        let t211 = t142 * t175;
-        let t212 = s.thd[0] * t211;
-        let t213 = t142 * t177;
-        let t214 = s.thd[0] * t213;
-        let t215 = t3 * t188;
-        let t216 = t4 * t77;
-        let t217 = t164 * t177 - s.thdd[1] * k[25];
-        let t218 = t167 * t177;
-        let t219 = t169 * t176;
-        let t220 = t171 * t175;
-        let t221 = T::from_f64(0.5) * (k[0] * (t3 * t80));
-        let t222 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t78)) + k[0] * t216;
-        let t223 = t178 + (t178 + (t178 + (t222 - t221)));
-        let t224 = t33 * t57;
-        let t225 = t42 * t57;
-        let t226 = -(t62 * t57);
-        let t227 = t77 * t224 + t78 * t225 + t80 * t226;
-        let t228 = k[63] * t224 + T::from_f64(0.5) * (T::from_f64(2.0) * t227);
-        let t229 = T::from_f64(0.5) * t225;
-        let t230 = T::from_f64(0.8660254037844386) * t226;
-        let t231 = t229 - t230;
-        let t232 = t230 + t229;
-        let t233 = t184 + t31 * (t186 - t185);
-        if !(t233 != T::zero()) {
+        let t198 = T::from_f64(1.0) / t197;
+        let t199 = k[0] * (s.thdd[1] * t198);
+        let t200 = t198 * t198;
+        let t201 = t63 * t200;
+        let t202 = t35 * t201;
+        let t203 = k[0] * (s.thd[1] * t202);
+        let t204 = t3 * t63;
+        let t205 = t68 * t200;
+        let t206 = t3 * t205;
+        let t207 = t63 * t206;
+        let t208 = k[0] * (t35 * t207);
+        let t209 = s.thd[1] * t205;
+        let t210 = k[0] * (t92 * t209);
+        let t211 = k[0] * (t92 * t207);
+        let t212 = t70 * (t4 * t205);
+        let t213 = t68 * t206;
+        let t214 = t92 * t201;
+        let t215 = k[0] * (t35 * t209 + s.thd[1] * t214);
+        let t216 = t152 * t186;
+        let t217 = t152 * (t35 * t216);
+        let t218 = s.thd[0] * t217;
+        let t219 = t35 * t217;
+        let t220 = t156 * t219;
+        let t221 = t152 * t185;
+        let t222 = s.thd[0] * t221;
+        let t223 = t152 * t187;
+        let t224 = s.thd[0] * t223;
+        let t225 = t3 * t198;
+        let t226 = t4 * t81;
+        let t227 = t174 * t187 - s.thdd[1] * k[25];
+        let t228 = t177 * t187;
+        let t229 = t179 * t186;
+        let t230 = t181 * t185;
+        let t231 = T::from_f64(0.5) * (k[0] * (t3 * t84));
+        let t232 = T::from_f64(0.8660254037844386) * (k[0] * (t3 * t82)) + k[0] * t226;
+        let t233 = t188 + (t188 + (t188 + (t232 - t231)));
+        let t234 = t37 * t61;
+        let t235 = t46 * t61;
+        let t236 = -(t66 * t61);
+        let t237 = t81 * t234 + t82 * t235 + t84 * t236;
+        let t238 = k[64] * t234 + T::from_f64(0.5) * (T::from_f64(2.0) * t237);
+        let t239 = T::from_f64(0.5) * t235;
+        let t240 = T::from_f64(0.8660254037844386) * t236;
+        let t241 = t239 - t240;
+        let t242 = t240 + t239;
+        let t243 = t194 + t35 * (t196 - t195);
+        if !(t243 != T::zero()) {
             return Err(Error::Singular);
         }
-        let t234 = T::from_f64(1.0) / t233;
-        let t235 = k[0] * (s.thdd[2] * t234);
-        let t236 = t234 * t234;
-        let t237 = t59 * t236;
-        let t238 = t31 * t237;
-        let t239 = k[0] * (s.thd[2] * t238);
-        let t240 = t64 * t236;
-        let t241 = t0 * t240;
-        let t242 = t59 * t241;
-        let t243 = k[0] * (t31 * t242);
-        let t244 = t0 * t59;
-        let t245 = s.thd[2] * t240;
-        let t246 = k[0] * (t88 * t245);
-        let t247 = t66 * (t1 * t240);
-        let t248 = t64 * t241;
-        let t249 = k[0] * (t88 * t242);
-        let t250 = t88 * t237;
-        let t251 = k[0] * (t31 * t245 + s.thd[2] * t250);
-        let t252 = t142 * t225;
-        let t253 = t142 * (t31 * t252);
-        let t254 = s.thd[0] * t253;
-        let t255 = t31 * t253;
-        let t256 = t146 * t255;
-        let t257 = t142 * t224;
-        let t258 = s.thd[0] * t257;
-        let t259 = t142 * t226;
-        let t260 = s.thd[0] * t259;
-        let t261 = t0 * t234;
-        let t262 = t1 * t77;
-        let t263 = t164 * t226 - s.thdd[2] * k[25];
-        let t264 = t167 * t226;
-        let t265 = t169 * t225 - s.thdd[2] * k[23];
-        let t266 = t171 * t224;
-        let t267 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t78))
-            + T::from_f64(0.5) * (k[0] * (t0 * t80));
-        let t268 = k[0] * t262;
-        let t269 = t227 + (t227 + (t227 + (t268 - t267)));
-        let out_y1_1 = t83;
-        let out_y1_2 = t83;
+        let t244 = T::from_f64(1.0) / t243;
+        let t245 = k[0] * (s.thdd[2] * t244);
+        let t246 = t244 * t244;
+        let t247 = t63 * t246;
+        let t248 = t35 * t247;
+        let t249 = k[0] * (s.thd[2] * t248);
+        let t250 = t68 * t246;
+        let t251 = t0 * t250;
+        let t252 = t63 * t251;
+        let t253 = k[0] * (t35 * t252);
+        let t254 = t0 * t63;
+        let t255 = s.thd[2] * t250;
+        let t256 = k[0] * (t92 * t255);
+        let t257 = t70 * (t1 * t250);
+        let t258 = t68 * t251;
+        let t259 = k[0] * (t92 * t252);
+        let t260 = t92 * t247;
+        let t261 = k[0] * (t35 * t255 + s.thd[2] * t260);
+        let t262 = t152 * t235;
+        let t263 = t152 * (t35 * t262);
+        let t264 = s.thd[0] * t263;
+        let t265 = t35 * t263;
+        let t266 = t156 * t265;
+        let t267 = t152 * t234;
+        let t268 = s.thd[0] * t267;
+        let t269 = t152 * t236;
+        let t270 = s.thd[0] * t269;
+        let t271 = t0 * t244;
+        let t272 = t1 * t81;
+        let t273 = t174 * t236 - s.thdd[2] * k[25];
+        let t274 = t177 * t236;
+        let t275 = t179 * t235 - s.thdd[2] * k[23];
+        let t276 = t181 * t234;
+        let t277 = T::from_f64(0.8660254037844386) * (k[0] * (t0 * t82))
+            + T::from_f64(0.5) * (k[0] * (t0 * t84));
+        let t278 = k[0] * t272;
+        let t279 = t237 + (t237 + (t237 + (t278 - t277)));
+        let out_y1_1 = t87;
+        let out_y1_2 = t87;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[71] * t7;
+        let out_y1_4 = k[72] * t7;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = k[70]
-            * (k[70]
+        let out_y1_8 = k[71]
+            * (k[71]
                 * (T::from_f64(0.5)
-                    * (t95 * (t96 * t81 + t97 * t79 + t99 * t40)
-                        + t104 * (t93 * (t90 * t107))
-                        + t93 * (t108 * t81 + t109 * t79 + t111 * t40)
-                        + t112 * (t94 * (t91 * t107))
-                        + t123 * (t124 * t81 + t125 * t79 + t127 * t40)
-                        + t134 * (t121 * (t118 * t135))
-                        + t121 * (t136 * t81 + t137 * t79 + t139 * t40)
-                        + t140 * (t122 * (t119 * t135))
-                        - k[55] * (T::from_f64(2.0) * (s.thd[0] * t145))
-                        - k[72] * (T::from_f64(2.0) * (t69 * t145))
-                        - T::from_f64(4.0) * t148
-                        + k[72]
-                            * (k[0] * (s.thdd[0] * t142) + t149 * t150 - t151 * t152
-                                + t153 * t154 + t155 * t156)
+                    * (t99 * (t100 * t85 + t101 * t83 + t103 * t44) + t109 * (t97 * t113)
+                        + t97 * (t114 * t85 + t115 * t83 + t117 * t44) + t118 * t119
+                        + T::from_f64(2.0) * (t97 * t104)
+                            * (t99 * t113 + t97 * (t91 * (t111 + (t112 - t110)))
+                                - t104 * t119)
+                        + t130 * (t131 * t85 + t132 * t83 + t134 * t44)
+                        + t142 * (t128 * t144)
+                        + t128 * (t145 * t85 + t146 * t83 + t148 * t44) + t149 * t150
+                        + T::from_f64(2.0) * (t128 * t135)
+                            * (t130 * t144 + t128 * (t123 * (t143 - t143)) - t135 * t150)
+                        - k[56] * (T::from_f64(2.0) * (s.thd[0] * t155))
+                        - k[73] * (T::from_f64(2.0) * (t73 * t155))
+                        - T::from_f64(4.0) * t158
+                        + k[73]
+                            * (k[0] * (s.thdd[0] * t152) + t159 * t160 - t161 * t162
+                                + t163 * t164 + t165 * t166)
                         + T::from_f64(2.0)
-                            * (t77 * t150 - t157 * t144 + t78 * (t143 - t147)
-                                + t80 * t154 + k[0] * (t142 * t158)
+                            * (t81 * t160 - t167 * t154 + t82 * (t153 - t157)
+                                + t84 * t164 + k[0] * (t152 * t168)
                                 + T::from_f64(2.0)
-                                    * (t148 + (t159 * t150 + t160 * t154 + k[0] * (t69 * t161))
-                                        - t148)
-                                + k[72]
-                                    * (t162 * t152 + t163 * t156 + k[0] * (s.thd[0] * t161))))
+                                    * (t158 + (t169 * t160 + t170 * t164 + k[0] * (t73 * t171))
+                                        - t158)
+                                + k[73]
+                                    * (t172 * t162 + t173 * t166 + k[0] * (s.thd[0] * t171))))
                     * T::from_f64(0.3333333333333333)))
-            + (s.thdd[0] * k[55] - t7 * k[73]);
-        let out_y1_9 = k[74]
-            * (k[63] * (t40 + (t8 + (t40 + t40))) + k[25] * t165 - k[0] * t168
-                + k[23] * t170 + k[0] * t172 - s.thdd[0] * k[55]
-                - T::from_f64(2.0) * (T::from_f64(0.5) * t173));
+            + (s.thdd[0] * k[56] - t7 * k[74]);
+        let out_y1_9 = k[75]
+            * (k[64] * (t44 + (t8 + (t44 + t44))) + k[25] * t175 - k[0] * t178
+                + k[23] * t180 + k[0] * t182 - s.thdd[0] * k[56]
+                - T::from_f64(2.0) * (T::from_f64(0.5) * t183));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[74]
-                * (t174 * k[74] - t165 * k[76] + t168 * k[77] - t170 * k[78]
-                    - t172 * k[77]
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t170)))
+            * (k[75]
+                * (t184 * k[75] - t175 * k[77] + t178 * k[78] - t180 * k[79]
+                    - t182 * k[78]
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t180)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t168 - t172))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t174))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t165)))));
+                            * (T::from_f64(0.5) * (k[75] * (t178 - t182))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t184))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t175)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6220,80 +6273,80 @@ impl<T: Real> PaperForm<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t179;
-        let out_y2_2 = t179;
+        let out_y2_1 = t189;
+        let out_y2_2 = t189;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[71] * t4;
+        let out_y2_4 = k[72] * t4;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = k[70]
-            * (k[70]
+        let out_y2_8 = k[71]
+            * (k[71]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t95 * (t96 * t177 + t97 * t176 + t99 * t175)
-                            + t104 * (t93 * (t90 * t182))
-                            + t93 * (t108 * t177 + t109 * t176 + t111 * t175)
-                            + t112 * (t94 * (t91 * t182))
-                            + t123 * (t124 * t177 + t125 * t176 + t127 * t175)
-                            + t134 * (t121 * (t118 * t183))
-                            + t121 * (t136 * t177 + t137 * t176 + t139 * t175)
-                            + t140 * (t122 * (t119 * t183))
-                            + k[75] * (T::from_f64(0.8660254037844386) * t189)
+                        * (t99 * (t100 * t187 + t101 * t186 + t103 * t185)
+                            + t109 * (t97 * (t94 * t192))
+                            + t97 * (t114 * t187 + t115 * t186 + t117 * t185)
+                            + t118 * (t98 * (t95 * t192))
+                            + t130 * (t131 * t187 + t132 * t186 + t134 * t185)
+                            + t142 * (t128 * (t125 * t193))
+                            + t128 * (t145 * t187 + t146 * t186 + t148 * t185)
+                            + t149 * (t129 * (t126 * t193))
+                            + k[76] * (T::from_f64(0.8660254037844386) * t199)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t193)
+                                * (k[76] * (T::from_f64(0.8660254037844386) * t203)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t194 * t192))
-                                            + k[0] * (t71 * t192) - T::from_f64(0.5) * t198)
-                                    + k[0] * (T::from_f64(0.5) * t193))
+                                        * (T::from_f64(0.8660254037844386) * (k[0] * (t204 * t202))
+                                            + k[0] * (t75 * t202) - T::from_f64(0.5) * t208)
+                                    + k[0] * (T::from_f64(0.5) * t203))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t200)
+                                * (k[76] * (T::from_f64(0.8660254037844386) * t210)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t201
-                                            + k[0] * (t88 * t202)
-                                            - T::from_f64(0.5) * (k[0] * (t88 * t203)))
-                                    + k[0] * (T::from_f64(0.5) * t200))
+                                        * (T::from_f64(0.8660254037844386) * t211
+                                            + k[0] * (t92 * t212)
+                                            - T::from_f64(0.5) * (k[0] * (t92 * t213)))
+                                    + k[0] * (T::from_f64(0.5) * t210))
                             + T::from_f64(0.8660254037844386)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t205)
+                                * (k[76] * (T::from_f64(0.8660254037844386) * t215)
                                     + T::from_f64(2.0)
-                                        * (T::from_f64(0.8660254037844386) * t198
-                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t194 * t204))
-                                                + k[0] * (t71 * t204 + t31 * t202))
-                                            - T::from_f64(0.5) * (k[0] * (t31 * t203))
-                                            - T::from_f64(0.5) * t201)
-                                    + k[0] * (T::from_f64(0.5) * t205))
-                            + k[0] * (T::from_f64(0.5) * t189)
-                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t208))
-                            - k[72] * (T::from_f64(2.0) * (t69 * t208))
-                            - T::from_f64(4.0) * t210
-                            + k[72]
-                                * (t149 * t211 - t151 * t212 + t153 * t213 + t155 * t214)
+                                        * (T::from_f64(0.8660254037844386) * t208
+                                            + (T::from_f64(0.8660254037844386) * (k[0] * (t204 * t214))
+                                                + k[0] * (t75 * t214 + t35 * t212))
+                                            - T::from_f64(0.5) * (k[0] * (t35 * t213))
+                                            - T::from_f64(0.5) * t211)
+                                    + k[0] * (T::from_f64(0.5) * t215))
+                            + k[0] * (T::from_f64(0.5) * t199)
+                            - k[56] * (T::from_f64(2.0) * (s.thd[0] * t218))
+                            - k[73] * (T::from_f64(2.0) * (t73 * t218))
+                            - T::from_f64(4.0) * t220
+                            + k[73]
+                                * (t159 * t221 - t161 * t222 + t163 * t223 + t165 * t224)
                             + T::from_f64(2.0)
-                                * (t77 * t211 - t157 * t207 + t78 * (t206 - t209)
-                                    + t80 * t213 - T::from_f64(0.5) * (k[0] * (t80 * t215))
-                                    + T::from_f64(0.8660254037844386) * (k[0] * (t78 * t215))
-                                    + k[0] * (t188 * t216)
+                                * (t81 * t221 - t167 * t217 + t82 * (t216 - t219)
+                                    + t84 * t223 - T::from_f64(0.5) * (k[0] * (t84 * t225))
+                                    + T::from_f64(0.8660254037844386) * (k[0] * (t82 * t225))
+                                    + k[0] * (t198 * t226)
                                     + T::from_f64(2.0)
-                                        * (t210 + (t159 * t211 + t160 * t213) - t210)
-                                    + k[72] * (t162 * t212 + t163 * t214))))))
-            + (s.thdd[1] * k[55] - t4 * k[73]);
-        let out_y2_9 = k[74]
-            * (k[63] * (t175 + (k[0] * t4 + (t175 + t175))) + k[25] * t217 - k[0] * t218
-                + k[23] * t219 - s.thdd[1] * k[79] + k[0] * t220 - s.thdd[1] * k[79]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t221 - t222))
-                - s.thdd[1] * k[80]);
+                                        * (t220 + (t169 * t221 + t170 * t223) - t220)
+                                    + k[73] * (t172 * t222 + t173 * t224))))))
+            + (s.thdd[1] * k[56] - t4 * k[74]);
+        let out_y2_9 = k[75]
+            * (k[64] * (t185 + (k[0] * t4 + (t185 + t185))) + k[25] * t227 - k[0] * t228
+                + k[23] * t229 - s.thdd[1] * k[80] + k[0] * t230 - s.thdd[1] * k[80]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t231 - t232))
+                - s.thdd[1] * k[81]);
         let out_y2_10 = T::from_f64(0.5)
-            * (k[74]
-                * (k[74] * t223 - k[76] * t217 + k[77] * t218 - k[78] * t219
-                    + s.thdd[1] * k[81] - k[77] * t220
+            * (k[75]
+                * (k[75] * t233 - k[77] * t227 + k[78] * t228 - k[79] * t229
+                    + s.thdd[1] * k[82] - k[78] * t230
                     + k[23]
-                        * (s.thdd[1] * k[78]
-                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t219)))
+                        * (s.thdd[1] * k[79]
+                            - T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t229)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t218 - t220))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t223))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t217)))));
+                            * (T::from_f64(0.5) * (k[75] * (t228 - t230))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t233))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t227)))));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
         let out_y2_13 = s.thd[1];
@@ -6301,78 +6354,78 @@ impl<T: Real> PaperForm<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t228;
-        let out_y3_2 = t228;
+        let out_y3_1 = t238;
+        let out_y3_2 = t238;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[71] * t1;
+        let out_y3_4 = k[72] * t1;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = k[70]
-            * (k[70]
+        let out_y3_8 = k[71]
+            * (k[71]
                 * (T::from_f64(0.3333333333333333)
                     * (T::from_f64(0.5)
-                        * (t95 * (t96 * t226 + t97 * t225 + t99 * t224)
-                            + t104 * (t93 * (t90 * t231))
-                            + t93 * (t108 * t226 + t109 * t225 + t111 * t224)
-                            + t112 * (t94 * (t91 * t231))
-                            + t123 * (t124 * t226 + t125 * t225 + t127 * t224)
-                            + t134 * (t121 * (t118 * t232))
-                            + t121 * (t136 * t226 + t137 * t225 + t139 * t224)
-                            + t140 * (t122 * (t119 * t232))
-                            + k[75] * (T::from_f64(0.8660254037844386) * t235)
+                        * (t99 * (t100 * t236 + t101 * t235 + t103 * t234)
+                            + t109 * (t97 * (t94 * t241))
+                            + t97 * (t114 * t236 + t115 * t235 + t117 * t234)
+                            + t118 * (t98 * (t95 * t241))
+                            + t130 * (t131 * t236 + t132 * t235 + t134 * t234)
+                            + t142 * (t128 * (t125 * t242))
+                            + t128 * (t145 * t236 + t146 * t235 + t148 * t234)
+                            + t149 * (t129 * (t126 * t242))
+                            + k[76] * (T::from_f64(0.8660254037844386) * t245)
                             + T::from_f64(0.5)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t239)
+                                * (k[76] * (T::from_f64(0.8660254037844386) * t249)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t75 * t238) - T::from_f64(0.5) * t243
-                                            - T::from_f64(0.8660254037844386) * (k[0] * (t244 * t238)))
-                                    + k[0] * (T::from_f64(0.5) * t239))
+                                        * (k[0] * (t79 * t248) - T::from_f64(0.5) * t253
+                                            - T::from_f64(0.8660254037844386) * (k[0] * (t254 * t248)))
+                                    + k[0] * (T::from_f64(0.5) * t249))
                             + T::from_f64(1.4999999999999998)
-                                * (k[75] * (T::from_f64(0.8660254037844386) * t246)
+                                * (k[76] * (T::from_f64(0.8660254037844386) * t256)
                                     + T::from_f64(2.0)
-                                        * (k[0] * (t88 * t247)
-                                            - T::from_f64(0.5) * (k[0] * (t88 * t248))
-                                            - T::from_f64(0.8660254037844386) * t249)
-                                    + k[0] * (T::from_f64(0.5) * t246))
+                                        * (k[0] * (t92 * t257)
+                                            - T::from_f64(0.5) * (k[0] * (t92 * t258))
+                                            - T::from_f64(0.8660254037844386) * t259)
+                                    + k[0] * (T::from_f64(0.5) * t256))
                             + T::from_f64(0.8660254037844386)
                                 * (T::from_f64(2.0)
-                                    * (T::from_f64(0.5) * t249
-                                        + (T::from_f64(0.5) * (k[0] * (t31 * t248))
+                                    * (T::from_f64(0.5) * t259
+                                        + (T::from_f64(0.5) * (k[0] * (t35 * t258))
                                             + (T::from_f64(0.8660254037844386)
-                                                * (k[0] * (t244 * t250) + t243)
-                                                - k[0] * (t75 * t250 + t31 * t247))))
-                                    - k[75] * (T::from_f64(0.8660254037844386) * t251)
-                                    - k[0] * (T::from_f64(0.5) * t251))
-                            + k[0] * (T::from_f64(0.5) * t235)
-                            - k[55] * (T::from_f64(2.0) * (s.thd[0] * t254))
-                            - k[72] * (T::from_f64(2.0) * (t69 * t254))
-                            - T::from_f64(4.0) * t256
-                            + k[72]
-                                * (t149 * t257 - t151 * t258 + t153 * t259 + t155 * t260)
+                                                * (k[0] * (t254 * t260) + t253)
+                                                - k[0] * (t79 * t260 + t35 * t257))))
+                                    - k[76] * (T::from_f64(0.8660254037844386) * t261)
+                                    - k[0] * (T::from_f64(0.5) * t261))
+                            + k[0] * (T::from_f64(0.5) * t245)
+                            - k[56] * (T::from_f64(2.0) * (s.thd[0] * t264))
+                            - k[73] * (T::from_f64(2.0) * (t73 * t264))
+                            - T::from_f64(4.0) * t266
+                            + k[73]
+                                * (t159 * t267 - t161 * t268 + t163 * t269 + t165 * t270)
                             + T::from_f64(2.0)
-                                * (t77 * t257 - t157 * t253 + t78 * (t252 - t255)
-                                    + t80 * t259 - T::from_f64(0.5) * (k[0] * (t80 * t261))
-                                    - T::from_f64(0.8660254037844386) * (k[0] * (t78 * t261))
-                                    + k[0] * (t234 * t262)
+                                * (t81 * t267 - t167 * t263 + t82 * (t262 - t265)
+                                    + t84 * t269 - T::from_f64(0.5) * (k[0] * (t84 * t271))
+                                    - T::from_f64(0.8660254037844386) * (k[0] * (t82 * t271))
+                                    + k[0] * (t244 * t272)
                                     + T::from_f64(2.0)
-                                        * (t256 + (t159 * t257 + t160 * t259) - t256)
-                                    + k[72] * (t162 * t258 + t163 * t260))))))
-            + (s.thdd[2] * k[55] - t1 * k[73]);
-        let out_y3_9 = k[74]
-            * (k[63] * (t224 + (k[0] * t1 + (t224 + t224))) + k[25] * t263 - k[0] * t264
-                + k[23] * t265 + k[0] * t266 - s.thdd[2] * k[79]
-                + T::from_f64(2.0) * (T::from_f64(0.5) * (t267 - t268))
-                - s.thdd[2] * k[80]);
+                                        * (t266 + (t169 * t267 + t170 * t269) - t266)
+                                    + k[73] * (t172 * t268 + t173 * t270))))))
+            + (s.thdd[2] * k[56] - t1 * k[74]);
+        let out_y3_9 = k[75]
+            * (k[64] * (t234 + (k[0] * t1 + (t234 + t234))) + k[25] * t273 - k[0] * t274
+                + k[23] * t275 + k[0] * t276 - s.thdd[2] * k[80]
+                + T::from_f64(2.0) * (T::from_f64(0.5) * (t277 - t278))
+                - s.thdd[2] * k[81]);
         let out_y3_10 = T::from_f64(0.5)
-            * (k[74]
-                * (k[74] * t269 - k[76] * t263 + k[77] * t264 - k[78] * t265
-                    - k[77] * t266
-                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t265)))
+            * (k[75]
+                * (k[75] * t279 - k[77] * t273 + k[78] * t274 - k[79] * t275
+                    - k[78] * t276
+                    - k[23] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t275)))
                     + k[0]
                         * (T::from_f64(2.0)
-                            * (T::from_f64(0.5) * (k[74] * (t264 - t266))))
-                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t269))
-                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t263)))));
+                            * (T::from_f64(0.5) * (k[75] * (t274 - t276))))
+                    + T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t279))
+                    - k[25] * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t273)))));
         let out_y3_11 = T::from_f64(0.0);
         let out_y3_12 = T::from_f64(0.0);
         let out_y3_13 = T::from_f64(0.0);
@@ -6544,7 +6597,7 @@ impl<T: Real> PaperForm<T> {
         let t24 = t22 * t23;
         let t25 = s.xdd[2] * T::from_f64(2.0);
         let t26 = t17 * t20;
-        let t27 = T::from_f64(0.5) * (-(t0 * t21) - t24 - t25 * t26) - k[63] * t26;
+        let t27 = T::from_f64(0.5) * (-(t0 * t21) - t24 - t25 * t26) - k[64] * t26;
         let t32 = T::from_f64(1.0) / t31;
         let t33 = s.xd[0] * T::from_f64(0.8660254037844386);
         let t34 = s.xd[1] * T::from_f64(0.5);
@@ -6644,27 +6697,27 @@ impl<T: Real> PaperForm<T> {
         let t129 = t54 * k[23];
         let t130 = t114 + t11 * t125;
         let t131 = t130 * k[0];
-        let t132 = s.xdd[2] * k[74];
+        let t132 = s.xdd[2] * k[75];
         let t133 = t122 - t89;
-        let t134 = t132 - t133 * k[77];
+        let t134 = t132 - t133 * k[78];
         let t135 = t121 - t59;
-        let t136 = t132 - t135 * k[77];
-        let t137 = s.xdd[0] * k[74];
-        let t138 = t84 * k[76];
+        let t136 = t132 - t135 * k[78];
+        let t137 = s.xdd[0] * k[75];
+        let t138 = t84 * k[77];
         let t139 = t137 - t138;
-        let t140 = t54 * k[76];
+        let t140 = t54 * k[77];
         let t141 = t137 - t140;
-        let t142 = t132 - t126 * k[77];
-        let t143 = t84 * k[78];
-        let t144 = s.xdd[1] * k[82];
+        let t142 = t132 - t126 * k[78];
+        let t143 = t84 * k[79];
+        let t144 = s.xdd[1] * k[83];
         let t145 = t143 + t144;
-        let t146 = s.xdd[1] * k[74];
-        let t147 = t54 * k[78];
+        let t146 = s.xdd[1] * k[75];
+        let t147 = t54 * k[79];
         let t148 = t146 - t147;
-        let t149 = t130 * k[77];
-        let t150 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t26));
-        let t151 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t23));
-        let t152 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t21));
+        let t149 = t130 * k[78];
+        let t150 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t26));
+        let t151 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t23));
+        let t152 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t21));
         let t153 = k[46] + s.x[0] * k[25];
         let t154 = s.x[1] * k[23];
         let t155 = t19 * (t1 * (t153 - t154) - k[0] * (s.x[2] * t2));
@@ -6672,7 +6725,7 @@ impl<T: Real> PaperForm<T> {
         let t157 = (t12 * t6 - t16 * t13) * t155;
         let t158 = t22 * t157;
         let t159 = (t16 * t8 - s.x[1] * t6) * t155;
-        let t160 = k[63] * t156 + T::from_f64(0.5) * (t158 + t0 * t159 + t25 * t156);
+        let t160 = k[64] * t156 + T::from_f64(0.5) * (t158 + t0 * t159 + t25 * t156);
         let t161 = T::from_f64(0.5) * t157 - T::from_f64(0.8660254037844386) * t159;
         let t162 = t30 * t161;
         let t163 = t63 * (t64 * t161);
@@ -6690,16 +6743,16 @@ impl<T: Real> PaperForm<T> {
                     + T::from_f64(-0.5) * (t157 + t166)));
         let t172 = t133 * k[0];
         let t173 = t135 * k[0];
-        let t174 = t149 + s.xdd[0] * k[82];
-        let t175 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t156));
-        let t176 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t157));
-        let t177 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t159));
+        let t174 = t149 + s.xdd[0] * k[83];
+        let t175 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t156));
+        let t176 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t157));
+        let t177 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t159));
         let t178 = t19 * (t4 * (t154 + t153) - k[0] * (s.x[2] * t5));
         let t179 = (t12 * t3 - s.x[1] * t14) * t178;
         let t180 = (t16 * t14 - t12 * t7) * t178;
         let t181 = t22 * t180;
         let t182 = (s.x[1] * t7 - t16 * t3) * t178;
-        let t183 = k[63] * t179 + T::from_f64(0.5) * (t181 + t0 * t182 + t25 * t179);
+        let t183 = k[64] * t179 + T::from_f64(0.5) * (t181 + t0 * t182 + t25 * t179);
         let t184 = t4 * k[25];
         let t185 = t182 - t184;
         let t186 = t4 * k[23];
@@ -6712,19 +6765,19 @@ impl<T: Real> PaperForm<T> {
         let t193 = T::from_f64(0.8660254037844386) * t182 + T::from_f64(0.5) * t180;
         let t194 = t66 * t193;
         let t195 = t93 * (t94 * t193);
-        let t196 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t179));
-        let t197 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t180));
-        let t198 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t182));
+        let t196 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t179));
+        let t197 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t180));
+        let t198 = T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t182));
         let out_y1_1 = t27;
         let out_y1_2 = t27;
         let out_y1_3 = T::from_f64(0.0);
-        let out_y1_4 = k[71] * t11;
+        let out_y1_4 = k[72] * t11;
         let out_y1_5 = s.thdd[0];
         let out_y1_6 = s.thdd[0];
         let out_y1_7 = s.thdd[0];
-        let out_y1_8 = s.thdd[0] * k[55] - t11 * k[73]
-            + k[70]
-                * (k[70]
+        let out_y1_8 = s.thdd[0] * k[56] - t11 * k[74]
+            + k[71]
+                * (k[71]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t38 * (-t41 * t21 - t43 * t23 - t45 * t26)
@@ -6739,19 +6792,19 @@ impl<T: Real> PaperForm<T> {
                                 + t113 * (t99 * (s.x[1] * t23))
                                 + t99 * (t116 * t105 - t24 + t119 * t111)
                                 + t120 * (t100 * (t96 * t23))))));
-        let out_y1_9 = k[74]
-            * (k[63] * (t110 - (t26 + t26) - t26)
+        let out_y1_9 = k[75]
+            * (k[64] * (t110 - (t26 + t26) - t26)
                 - k[0] * (t121 + t122 - t89 - t59) * t26 - (t123 + t124) * t21
                 + t127 * t111 + (t128 - t129) * t23 - t131 * t105 - t118 * (t11 * k[0])
                 - t115 * (t10 * k[0]));
         let out_y1_10 = T::from_f64(0.5)
-            * (k[74]
+            * (k[75]
                 * ((-t134 - t136) * t26 + (-t139 - t141) * t21 + t142 * t111
                     + (-t145 - t148) * t23 + (t137 + t149) * t105 - t60 * t150
                     - t57 * t151 - t55 * t152 - t90 * t150 - t87 * t151 - t85 * t152
-                    + t118 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t111)))
+                    + t118 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t111)))
                     - s.xdd[1] * t151
-                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t105)))));
+                    + t115 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t105)))));
         let out_y1_11 = T::from_f64(0.0);
         let out_y1_12 = s.thd[0];
         let out_y1_13 = T::from_f64(0.0);
@@ -6762,13 +6815,13 @@ impl<T: Real> PaperForm<T> {
         let out_y2_1 = t160;
         let out_y2_2 = t160;
         let out_y2_3 = T::from_f64(0.0);
-        let out_y2_4 = k[71] * t2;
+        let out_y2_4 = k[72] * t2;
         let out_y2_5 = s.thdd[1];
         let out_y2_6 = s.thdd[1];
         let out_y2_7 = s.thdd[1];
-        let out_y2_8 = s.thdd[1] * k[55] - t2 * k[73]
-            + k[70]
-                * (k[70]
+        let out_y2_8 = s.thdd[1] * k[56] - t2 * k[74]
+            + k[71]
+                * (k[71]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t38 * (t41 * t159 + t43 * t157 + t45 * t156)
@@ -6783,19 +6836,19 @@ impl<T: Real> PaperForm<T> {
                                 - t113 * (t99 * (s.x[1] * t157))
                                 + t99 * (t158 + t116 * t159 + t119 * t156)
                                 - t120 * (t100 * (t96 * t157))))));
-        let out_y2_9 = k[74]
+        let out_y2_9 = k[75]
             * (t85 * (t1 * k[25])
-                + (k[63] * (t156 + (t168 + (t156 + t156))) + t172 * t169 - t128 * t167
+                + (k[64] * (t156 + (t168 + (t156 + t156))) + t172 * t169 - t128 * t167
                     + t124 * t165 + (t173 + t127) * t156 + t129 * t157
                     + (t123 - t131) * t159 - t90 * (t2 * k[0]) - t87 * (t1 * k[23])));
         let out_y2_10 = T::from_f64(0.5)
-            * (k[74]
+            * (k[75]
                 * (t134 * t169 + (t146 + t143) * t167 + t139 * t165
                     + (t142 + t136) * t156 + (t144 - t147) * t157 + (t174 - t140) * t159
                     + t60 * t175 + t57 * t176 + t55 * t177
-                    + t90 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t169)))
-                    + t87 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t167)))
-                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t165)))
+                    + t90 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t169)))
+                    + t87 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t167)))
+                    + t85 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t165)))
                     + t118 * t175 + s.xdd[1] * t176 + t115 * t177));
         let out_y2_11 = T::from_f64(0.0);
         let out_y2_12 = T::from_f64(0.0);
@@ -6807,13 +6860,13 @@ impl<T: Real> PaperForm<T> {
         let out_y3_1 = t183;
         let out_y3_2 = t183;
         let out_y3_3 = T::from_f64(0.0);
-        let out_y3_4 = k[71] * t5;
+        let out_y3_4 = k[72] * t5;
         let out_y3_5 = s.thdd[2];
         let out_y3_6 = s.thdd[2];
         let out_y3_7 = s.thdd[2];
-        let out_y3_8 = s.thdd[2] * k[55] - t5 * k[73]
-            + k[70]
-                * (k[70]
+        let out_y3_8 = s.thdd[2] * k[56] - t5 * k[74]
+            + k[71]
+                * (k[71]
                     * (T::from_f64(0.3333333333333333)
                         * (T::from_f64(0.5)
                             * (t38 * (t41 * t185 + t43 * t187 + t45 * t189)
@@ -6828,19 +6881,19 @@ impl<T: Real> PaperForm<T> {
                                 - t113 * (t99 * (s.x[1] * t180))
                                 + t99 * (t181 + t116 * t182 + t119 * t179)
                                 - t120 * (t100 * (t96 * t180))))));
-        let out_y3_9 = k[74]
+        let out_y3_9 = k[75]
             * (t55 * (t4 * k[25])
                 + (t57 * (t4 * k[23])
-                    + (k[63] * (t179 + (t188 + (t179 + t179))) + t173 * t189
+                    + (k[64] * (t179 + (t188 + (t179 + t179))) + t173 * t189
                         + t129 * t187 + t123 * t185 + (t172 + t127) * t179 - t128 * t180
                         + (t124 - t131) * t182 - t60 * (t5 * k[0]))));
         let out_y3_10 = T::from_f64(0.5)
-            * (k[74]
+            * (k[75]
                 * (t136 * t189 + t148 * t187 + t141 * t185 + (t142 + t134) * t179
                     + t145 * t180 + (t174 - t138) * t182
-                    + t60 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t189)))
-                    + t57 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t187)))
-                    + t55 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[74] * t185)))
+                    + t60 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t189)))
+                    + t57 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t187)))
+                    + t55 * (T::from_f64(2.0) * (T::from_f64(0.5) * (k[75] * t185)))
                     + t90 * t196 + t87 * t197 + t85 * t198 + t118 * t196
                     + s.xdd[1] * t197 + t115 * t198));
         let out_y3_11 = T::from_f64(0.0);

@@ -4,7 +4,7 @@
 //
 // Per evaluation, the torques: 31 +, 19 -, 71 *, 1 /, 0 neg, 3 sin, 3 cos, 3 other (131 in all).
 // The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-// Prepared once per robot: 59 operations.
+// Prepared once per robot: 60 operations.
 
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::{
@@ -17,12 +17,12 @@ use delta_runtime::{
 ///
 /// Per evaluation, the torques: 31 +, 19 -, 71 *, 1 /, 0 neg, 3 sin, 3 cos, 3 other (131 in all).
 /// The input checks (constraint residuals) add: 6 +, 3 -, 9 *, 0 /, 0 neg, 0 sin, 0 cos, 0 other (18 in all).
-/// Prepared once per robot: 59 operations.
+/// Prepared once per robot: 60 operations.
 #[derive(Clone, Copy, Debug)]
 #[allow(dead_code)]
 pub struct Simplified<T> {
     params: Params,
-    k: [T; 39],
+    k: [T; 40],
     tol: [T; 6],
 }
 #[allow(dead_code)]
@@ -37,16 +37,16 @@ impl<T: Real> Simplified<T> {
             tol: [
                 consistency_tol::<T>() * k[18],
                 singular_tol::<T>() * k[19],
-                singular_tol::<T>() * k[22],
-                -(singular_tol::<T>() * k[28]),
-                singular_tol::<T>() * k[29],
+                singular_tol::<T>() * k[23],
+                -(singular_tol::<T>() * k[29]),
                 singular_tol::<T>() * k[30],
+                singular_tol::<T>() * k[31],
             ],
             k,
         })
     }
     /// The coefficients, each distinct one once.
-    fn prepare(p: &Params) -> [T; 39] {
+    fn prepare(p: &Params) -> [T; 40] {
         let p_i1 = T::from_f64(p.i1);
         let p_i2 = T::from_f64(p.i2);
         let p_i3 = T::from_f64(p.i3);
@@ -102,6 +102,7 @@ impl<T: Real> Simplified<T> {
             p7,
             p3,
             p2 * T::from_f64(1.5),
+            p6 * T::from_f64(4.0),
             p8 * p8 * p8 * p8 * p8 * p8 * p8 * p8,
             -p_l1,
             p9,
@@ -326,107 +327,111 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let (t5, t6) = s.th[1].sin_cos_poly();
+        let (t7, t8) = s.th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[0] * t1;
-        let t9 = k[21] - t8;
-        let t10 = k[11] + t6 * k[13];
-        let t11 = t9 - t3 * k[15];
-        let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t20 = t10 * t17 + t4 * t15;
-        let t14 = t9 - t7;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
-        let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
-        let out_fk_disc = t26;
+        let t9 = t8 * k[15];
+        let t5 = k[0] * t1;
+        let t6 = k[21] - t5;
+        let t11 = k[11] + t8 * k[13];
+        let t14 = t6 - t3 * k[15];
+        let t19 = t4 * (t9 - t6) - t11 * t14;
+        let t26 = t19 * t19;
+        let t15 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t22 = t11 * t15 + t4 * t12;
+        let t10 = t6 - t9;
+        let t23 = t12 * t14 - t10 * t15;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t16 = t14 * t14 + t4 * t4 + t15 * t15;
+        let t17 = t4 * t13 + t11 * t16;
+        let t24 = t10 * t16 - t14 * t13;
+        let t18 = -t17;
+        let t28 = t23 * t18 - t22 * t24;
+        let t29 = t26 * (t27 * k[22] - (t17 * t17 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t19;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t20 * t28;
-        let t30 = t19 - t29;
-        let t31 = t12 * t28;
-        let t32 = t0 * t30 - t1 * t31;
-        let t33 = t27 * (T::from_f64(1.0) / t26);
-        let t34 = k[0] * t33;
-        let t35 = t32 * t34;
-        let t36 = t22 - t21 * t28;
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
-        let t40 = t11 * t31 + t17 * t30;
-        let t41 = t15 * t30 + t14 * t31;
-        let t42 = t21 + t40 - t41;
-        let t43 = s.thd[0] * t35;
-        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
-            - T::from_f64(0.5) * (t30 - t14);
-        let t45 = t31 + t15;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t34;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t30 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t36);
-        let t50 = t31 + t17;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t34;
-        let t53 = s.thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
-        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
-        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
-        let t61 = t60
+        let t21 = t18 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t22 * t32;
+        let t34 = t21 - t33;
+        let t35 = t19 * t32;
+        let t36 = t0 * t34 - t1 * t35;
+        let t37 = t30 * (T::from_f64(1.0) / t29) * (t19 + t19);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t40 = t25 - t23 * t32;
+        let t41 = t15 * t40 - t4 * t35;
+        let t42 = t11 * t35 + t12 * t40;
+        let t43 = t22 - t41 + t42;
+        let t44 = t14 * t35 + t15 * t34;
+        let t45 = t12 * t34 + t10 * t35;
+        let t46 = t23 + t44 - t45;
+        let t47 = s.thd[0] * t39;
+        let t48 = T::from_f64(0.8660254037844386) * (t40 - t11)
+            - T::from_f64(0.5) * (t34 - t10);
+        let t49 = t35 + t12;
+        let t50 = t7 * t48 - t8 * t49;
+        let t51 = t50 * t38;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t34 - t14)
+            - T::from_f64(0.8660254037844386) * (t4 + t40);
+        let t54 = t35 + t15;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t38;
+        let t57 = s.thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t43 * t47 + t41 * t52 - t42 * t57;
+        let t60 = t4 * (t33 - t21) - t14 * t40;
+        let t61 = t10 * t40 - t11 * t34;
+        let t62 = t19 - t60 - t61;
+        let t63 = t62 * t47 + t60 * t52 + t61 * t57;
+        let t64 = t58 * t58 + t59 * t59 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
-                        + s.thd[0] * (k[0] + t1 * t30 + t0 * t31)) + s.thdd[0] * t32);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t55;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t1 * t63 + t0 * t59)
+                        + s.thd[0] * (k[0] + t1 * t34 + t0 * t35)) + s.thdd[0] * t36);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t59;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t8 * t63 + t7 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t8 * t48 + t7 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
-        let t66 = t33 * (t39 * t61 + t37 * t64 - t38 * t65);
-        let t67 = k[16] * t66;
-        let t68 = t33 * (t42 * t61 - t40 * t64 + t41 * t65);
-        let t69 = k[16] * t68;
-        let t70 = t33 * (t58 * t61 + t56 * t64 + t57 * t65);
-        let t71 = k[17] + k[16] * t70;
+                    * (T::from_f64(2.0) * (t3 * t63 - t2 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t3 * t53 + t2 * t54)) + s.thdd[2] * t55);
+        let t70 = t37 * (t43 * t65 + t41 * t68 - t42 * t69);
+        let t71 = k[16] * t70;
+        let t72 = t37 * (t46 * t65 - t44 * t68 + t45 * t69);
+        let t73 = k[16] * t72;
+        let t74 = t37 * (t62 * t65 + t60 * t68 + t61 * t69);
+        let t75 = k[17] + k[16] * t74;
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            + t35 * (t39 * t67 + t42 * t69 + t58 * t71)
+            + t39 * (t43 * t71 + t46 * t73 + t62 * t75)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t6 * k[8]
-            + t47 * (t37 * t67 - t40 * t69 + t56 * t71)
+        let out_tau2 = s.thdd[1] * k[7] - t8 * k[8]
+            + t51 * (t41 * t71 - t44 * t73 + t60 * t75)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
         let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
-            + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
+            + t56 * (t45 * t73 - t42 * t71 + t61 * t75)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -455,107 +460,111 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let (t5, t6) = s.th[1].sin_cos_poly();
+        let (t7, t8) = s.th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[0] * t1;
-        let t9 = k[21] - t8;
-        let t10 = k[11] + t6 * k[13];
-        let t11 = t9 - t3 * k[15];
-        let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t20 = t10 * t17 + t4 * t15;
-        let t14 = t9 - t7;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
-        let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
-        let out_fk_disc = t26;
+        let t9 = t8 * k[15];
+        let t5 = k[0] * t1;
+        let t6 = k[21] - t5;
+        let t11 = k[11] + t8 * k[13];
+        let t14 = t6 - t3 * k[15];
+        let t19 = t4 * (t9 - t6) - t11 * t14;
+        let t26 = t19 * t19;
+        let t15 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t22 = t11 * t15 + t4 * t12;
+        let t10 = t6 - t9;
+        let t23 = t12 * t14 - t10 * t15;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t16 = t14 * t14 + t4 * t4 + t15 * t15;
+        let t17 = t4 * t13 + t11 * t16;
+        let t24 = t10 * t16 - t14 * t13;
+        let t18 = -t17;
+        let t28 = t23 * t18 - t22 * t24;
+        let t29 = t26 * (t27 * k[22] - (t17 * t17 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t19;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t20 * t28;
-        let t30 = t19 - t29;
-        let t31 = t12 * t28;
-        let t32 = t0 * t30 - t1 * t31;
-        let t33 = t27 * (T::from_f64(1.0) / t26);
-        let t34 = k[0] * t33;
-        let t35 = t32 * t34;
-        let t36 = t22 - t21 * t28;
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
-        let t40 = t11 * t31 + t17 * t30;
-        let t41 = t15 * t30 + t14 * t31;
-        let t42 = t21 + t40 - t41;
-        let t43 = s.thd[0] * t35;
-        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
-            - T::from_f64(0.5) * (t30 - t14);
-        let t45 = t31 + t15;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t34;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t30 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t36);
-        let t50 = t31 + t17;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t34;
-        let t53 = s.thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
-        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
-        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
-        let t61 = t60
+        let t21 = t18 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t22 * t32;
+        let t34 = t21 - t33;
+        let t35 = t19 * t32;
+        let t36 = t0 * t34 - t1 * t35;
+        let t37 = t30 * (T::from_f64(1.0) / t29) * (t19 + t19);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t40 = t25 - t23 * t32;
+        let t41 = t15 * t40 - t4 * t35;
+        let t42 = t11 * t35 + t12 * t40;
+        let t43 = t22 - t41 + t42;
+        let t44 = t14 * t35 + t15 * t34;
+        let t45 = t12 * t34 + t10 * t35;
+        let t46 = t23 + t44 - t45;
+        let t47 = s.thd[0] * t39;
+        let t48 = T::from_f64(0.8660254037844386) * (t40 - t11)
+            - T::from_f64(0.5) * (t34 - t10);
+        let t49 = t35 + t12;
+        let t50 = t7 * t48 - t8 * t49;
+        let t51 = t50 * t38;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t34 - t14)
+            - T::from_f64(0.8660254037844386) * (t4 + t40);
+        let t54 = t35 + t15;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t38;
+        let t57 = s.thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t43 * t47 + t41 * t52 - t42 * t57;
+        let t60 = t4 * (t33 - t21) - t14 * t40;
+        let t61 = t10 * t40 - t11 * t34;
+        let t62 = t19 - t60 - t61;
+        let t63 = t62 * t47 + t60 * t52 + t61 * t57;
+        let t64 = t58 * t58 + t59 * t59 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
-                        + s.thd[0] * (k[0] + t1 * t30 + t0 * t31)) + s.thdd[0] * t32);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t55;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t1 * t63 + t0 * t59)
+                        + s.thd[0] * (k[0] + t1 * t34 + t0 * t35)) + s.thdd[0] * t36);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t59;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t8 * t63 + t7 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t8 * t48 + t7 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
-        let t66 = t33 * (t39 * t61 + t37 * t64 - t38 * t65);
-        let t67 = k[16] * t66;
-        let t68 = t33 * (t42 * t61 - t40 * t64 + t41 * t65);
-        let t69 = k[16] * t68;
-        let t70 = t33 * (t58 * t61 + t56 * t64 + t57 * t65);
-        let t71 = k[17] + k[16] * t70;
+                    * (T::from_f64(2.0) * (t3 * t63 - t2 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t3 * t53 + t2 * t54)) + s.thdd[2] * t55);
+        let t70 = t37 * (t43 * t65 + t41 * t68 - t42 * t69);
+        let t71 = k[16] * t70;
+        let t72 = t37 * (t46 * t65 - t44 * t68 + t45 * t69);
+        let t73 = k[16] * t72;
+        let t74 = t37 * (t62 * t65 + t60 * t68 + t61 * t69);
+        let t75 = k[17] + k[16] * t74;
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            + t35 * (t39 * t67 + t42 * t69 + t58 * t71)
+            + t39 * (t43 * t71 + t46 * t73 + t62 * t75)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t6 * k[8]
-            + t47 * (t37 * t67 - t40 * t69 + t56 * t71)
+        let out_tau2 = s.thdd[1] * k[7] - t8 * k[8]
+            + t51 * (t41 * t71 - t44 * t73 + t60 * t75)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
         let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
-            + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
+            + t56 * (t45 * t73 - t42 * t71 + t61 * t75)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -563,9 +572,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [k[20] + t8 + t30, t36, k[23] * t0 - t31],
-                xd: [t55, t54, t59],
-                xdd: [t66, t68, t70],
+                x: [k[20] + t5 + t34, t40, k[24] * t0 - t35],
+                xd: [t59, t58, t63],
+                xdd: [t70, t72, t74],
             },
         ))
     }
@@ -594,107 +603,111 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let (t5, t6) = s.th[1].sin_cos_poly();
+        let (t7, t8) = s.th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[0] * t1;
-        let t9 = k[21] - t8;
-        let t10 = k[11] + t6 * k[13];
-        let t11 = t9 - t3 * k[15];
-        let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t20 = t10 * t17 + t4 * t15;
-        let t14 = t9 - t7;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
-        let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
-        let out_fk_disc = t26;
+        let t9 = t8 * k[15];
+        let t5 = k[0] * t1;
+        let t6 = k[21] - t5;
+        let t11 = k[11] + t8 * k[13];
+        let t14 = t6 - t3 * k[15];
+        let t19 = t4 * (t9 - t6) - t11 * t14;
+        let t26 = t19 * t19;
+        let t15 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t22 = t11 * t15 + t4 * t12;
+        let t10 = t6 - t9;
+        let t23 = t12 * t14 - t10 * t15;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t16 = t14 * t14 + t4 * t4 + t15 * t15;
+        let t17 = t4 * t13 + t11 * t16;
+        let t24 = t10 * t16 - t14 * t13;
+        let t18 = -t17;
+        let t28 = t23 * t18 - t22 * t24;
+        let t29 = t26 * (t27 * k[22] - (t17 * t17 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t19;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t20 * t28;
-        let t30 = t19 - t29;
-        let t31 = t12 * t28;
-        let t32 = t0 * t30 - t1 * t31;
-        let t33 = t27 * (T::from_f64(1.0) / t26);
-        let t34 = k[0] * t33;
-        let t35 = t32 * t34;
-        let t36 = t22 - t21 * t28;
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
-        let t40 = t11 * t31 + t17 * t30;
-        let t41 = t15 * t30 + t14 * t31;
-        let t42 = t21 + t40 - t41;
-        let t43 = s.thd[0] * t35;
-        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
-            - T::from_f64(0.5) * (t30 - t14);
-        let t45 = t31 + t15;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t34;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t30 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t36);
-        let t50 = t31 + t17;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t34;
-        let t53 = s.thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
-        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
-        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
-        let t61 = t60
+        let t21 = t18 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t22 * t32;
+        let t34 = t21 - t33;
+        let t35 = t19 * t32;
+        let t36 = t0 * t34 - t1 * t35;
+        let t37 = t30 * (T::from_f64(1.0) / t29) * (t19 + t19);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t40 = t25 - t23 * t32;
+        let t41 = t15 * t40 - t4 * t35;
+        let t42 = t11 * t35 + t12 * t40;
+        let t43 = t22 - t41 + t42;
+        let t44 = t14 * t35 + t15 * t34;
+        let t45 = t12 * t34 + t10 * t35;
+        let t46 = t23 + t44 - t45;
+        let t47 = s.thd[0] * t39;
+        let t48 = T::from_f64(0.8660254037844386) * (t40 - t11)
+            - T::from_f64(0.5) * (t34 - t10);
+        let t49 = t35 + t12;
+        let t50 = t7 * t48 - t8 * t49;
+        let t51 = t50 * t38;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t34 - t14)
+            - T::from_f64(0.8660254037844386) * (t4 + t40);
+        let t54 = t35 + t15;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t38;
+        let t57 = s.thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t43 * t47 + t41 * t52 - t42 * t57;
+        let t60 = t4 * (t33 - t21) - t14 * t40;
+        let t61 = t10 * t40 - t11 * t34;
+        let t62 = t19 - t60 - t61;
+        let t63 = t62 * t47 + t60 * t52 + t61 * t57;
+        let t64 = t58 * t58 + t59 * t59 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
-                        + s.thd[0] * (k[0] + t1 * t30 + t0 * t31)) + s.thdd[0] * t32);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t55;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t1 * t63 + t0 * t59)
+                        + s.thd[0] * (k[0] + t1 * t34 + t0 * t35)) + s.thdd[0] * t36);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t59;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t8 * t63 + t7 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t8 * t48 + t7 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
-        let t66 = t33 * (t39 * t61 + t37 * t64 - t38 * t65);
-        let t67 = k[16] * t66 - h_ext[0];
-        let t68 = t33 * (t42 * t61 - t40 * t64 + t41 * t65);
-        let t69 = k[16] * t68 - h_ext[1];
-        let t70 = t33 * (t58 * t61 + t56 * t64 + t57 * t65);
-        let t71 = k[17] + k[16] * t70 - h_ext[2];
+                    * (T::from_f64(2.0) * (t3 * t63 - t2 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t3 * t53 + t2 * t54)) + s.thdd[2] * t55);
+        let t70 = t37 * (t43 * t65 + t41 * t68 - t42 * t69);
+        let t71 = k[16] * t70 - h_ext[0];
+        let t72 = t37 * (t46 * t65 - t44 * t68 + t45 * t69);
+        let t73 = k[16] * t72 - h_ext[1];
+        let t74 = t37 * (t62 * t65 + t60 * t68 + t61 * t69);
+        let t75 = k[17] + k[16] * t74 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            + t35 * (t39 * t67 + t42 * t69 + t58 * t71)
+            + t39 * (t43 * t71 + t46 * t73 + t62 * t75)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t6 * k[8]
-            + t47 * (t37 * t67 - t40 * t69 + t56 * t71)
+        let out_tau2 = s.thdd[1] * k[7] - t8 * k[8]
+            + t51 * (t41 * t71 - t44 * t73 + t60 * t75)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
         let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
-            + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
+            + t56 * (t45 * t73 - t42 * t71 + t61 * t75)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -726,107 +739,111 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(s.th[0], s.th[2]);
-        let (t5, t6) = s.th[1].sin_cos_poly();
+        let (t7, t8) = s.th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[0] * t1;
-        let t9 = k[21] - t8;
-        let t10 = k[11] + t6 * k[13];
-        let t11 = t9 - t3 * k[15];
-        let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t20 = t10 * t17 + t4 * t15;
-        let t14 = t9 - t7;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
-        let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
-        let out_fk_disc = t26;
+        let t9 = t8 * k[15];
+        let t5 = k[0] * t1;
+        let t6 = k[21] - t5;
+        let t11 = k[11] + t8 * k[13];
+        let t14 = t6 - t3 * k[15];
+        let t19 = t4 * (t9 - t6) - t11 * t14;
+        let t26 = t19 * t19;
+        let t15 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t22 = t11 * t15 + t4 * t12;
+        let t10 = t6 - t9;
+        let t23 = t12 * t14 - t10 * t15;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t16 = t14 * t14 + t4 * t4 + t15 * t15;
+        let t17 = t4 * t13 + t11 * t16;
+        let t24 = t10 * t16 - t14 * t13;
+        let t18 = -t17;
+        let t28 = t23 * t18 - t22 * t24;
+        let t29 = t26 * (t27 * k[22] - (t17 * t17 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t19;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t20 * t28;
-        let t30 = t19 - t29;
-        let t31 = t12 * t28;
-        let t32 = t0 * t30 - t1 * t31;
-        let t33 = t27 * (T::from_f64(1.0) / t26);
-        let t34 = k[0] * t33;
-        let t35 = t32 * t34;
-        let t36 = t22 - t21 * t28;
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
-        let t40 = t11 * t31 + t17 * t30;
-        let t41 = t15 * t30 + t14 * t31;
-        let t42 = t21 + t40 - t41;
-        let t43 = s.thd[0] * t35;
-        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
-            - T::from_f64(0.5) * (t30 - t14);
-        let t45 = t31 + t15;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t34;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t30 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t36);
-        let t50 = t31 + t17;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t34;
-        let t53 = s.thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
-        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
-        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
-        let t61 = t60
+        let t21 = t18 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t22 * t32;
+        let t34 = t21 - t33;
+        let t35 = t19 * t32;
+        let t36 = t0 * t34 - t1 * t35;
+        let t37 = t30 * (T::from_f64(1.0) / t29) * (t19 + t19);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t40 = t25 - t23 * t32;
+        let t41 = t15 * t40 - t4 * t35;
+        let t42 = t11 * t35 + t12 * t40;
+        let t43 = t22 - t41 + t42;
+        let t44 = t14 * t35 + t15 * t34;
+        let t45 = t12 * t34 + t10 * t35;
+        let t46 = t23 + t44 - t45;
+        let t47 = s.thd[0] * t39;
+        let t48 = T::from_f64(0.8660254037844386) * (t40 - t11)
+            - T::from_f64(0.5) * (t34 - t10);
+        let t49 = t35 + t12;
+        let t50 = t7 * t48 - t8 * t49;
+        let t51 = t50 * t38;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t34 - t14)
+            - T::from_f64(0.8660254037844386) * (t4 + t40);
+        let t54 = t35 + t15;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t38;
+        let t57 = s.thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t43 * t47 + t41 * t52 - t42 * t57;
+        let t60 = t4 * (t33 - t21) - t14 * t40;
+        let t61 = t10 * t40 - t11 * t34;
+        let t62 = t19 - t60 - t61;
+        let t63 = t62 * t47 + t60 * t52 + t61 * t57;
+        let t64 = t58 * t58 + t59 * t59 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
-                        + s.thd[0] * (k[0] + t1 * t30 + t0 * t31)) + s.thdd[0] * t32);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t55;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t1 * t63 + t0 * t59)
+                        + s.thd[0] * (k[0] + t1 * t34 + t0 * t35)) + s.thdd[0] * t36);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t59;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t6 * t59 + t5 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t6 * t44 + t5 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t8 * t63 + t7 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t8 * t48 + t7 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t3 * t59 - t2 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t3 * t49 + t2 * t50)) + s.thdd[2] * t51);
-        let t66 = t33 * (t39 * t61 + t37 * t64 - t38 * t65);
-        let t67 = k[16] * t66 - h_ext[0];
-        let t68 = t33 * (t42 * t61 - t40 * t64 + t41 * t65);
-        let t69 = k[16] * t68 - h_ext[1];
-        let t70 = t33 * (t58 * t61 + t56 * t64 + t57 * t65);
-        let t71 = k[17] + k[16] * t70 - h_ext[2];
+                    * (T::from_f64(2.0) * (t3 * t63 - t2 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t3 * t53 + t2 * t54)) + s.thdd[2] * t55);
+        let t70 = t37 * (t43 * t65 + t41 * t68 - t42 * t69);
+        let t71 = k[16] * t70 - h_ext[0];
+        let t72 = t37 * (t46 * t65 - t44 * t68 + t45 * t69);
+        let t73 = k[16] * t72 - h_ext[1];
+        let t74 = t37 * (t62 * t65 + t60 * t68 + t61 * t69);
+        let t75 = k[17] + k[16] * t74 - h_ext[2];
         let out_tau1 = s.thdd[0] * k[7] - t1 * k[8]
-            + t35 * (t39 * t67 + t42 * t69 + t58 * t71)
+            + t39 * (t43 * t71 + t46 * t73 + t62 * t75)
             + (s.thd[0] * k[1] + k[4] * s.thd[0].sign());
-        let out_tau2 = s.thdd[1] * k[7] - t6 * k[8]
-            + t47 * (t37 * t67 - t40 * t69 + t56 * t71)
+        let out_tau2 = s.thdd[1] * k[7] - t8 * k[8]
+            + t51 * (t41 * t71 - t44 * t73 + t60 * t75)
             + (s.thd[1] * k[2] + k[5] * s.thd[1].sign());
         let out_tau3 = s.thdd[2] * k[7] - t3 * k[8]
-            + t52 * (t41 * t69 - t38 * t67 + t57 * t71)
+            + t56 * (t45 * t73 - t42 * t71 + t61 * t75)
             + (s.thd[2] * k[3] + k[6] * s.thd[2].sign());
         if !(out_tau1.is_finite() && out_tau2.is_finite() && out_tau3.is_finite()) {
             return Err(Error::InvalidInput);
@@ -834,9 +851,9 @@ impl<T: Real> Simplified<T> {
         Ok((
             [out_tau1, out_tau2, out_tau3],
             CartesianState {
-                x: [k[20] + t8 + t30, t36, k[23] * t0 - t31],
-                xd: [t55, t54, t59],
-                xdd: [t66, t68, t70],
+                x: [k[20] + t5 + t34, t40, k[24] * t0 - t35],
+                xd: [t59, t58, t63],
+                xdd: [t70, t72, t74],
             },
         ))
     }
@@ -862,7 +879,7 @@ impl<T: Real> Simplified<T> {
         let t1 = s.x[0] - k[20];
         let t2 = t1 * t1;
         let t3 = t0 + t2;
-        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
+        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[25] - k[18]) * k[26];
         let t7 = t3 - t5 * t5;
         let out_disc1 = t7;
         if !(out_disc1 >= self.tol[3]) {
@@ -873,8 +890,8 @@ impl<T: Real> Simplified<T> {
         let t21 = t19 - t20 - k[20];
         let t22 = t0 + t21 * t21;
         let t24 = s.x[0] * (s.x[0] - k[9]);
-        let t25 = t0 + k[27];
-        let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
+        let t25 = t0 + k[28];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[27]) + t25)) * k[26];
         let t27 = t22 - t26 * t26;
         let out_disc2 = t27;
         if !(out_disc2 >= self.tol[3]) {
@@ -882,7 +899,7 @@ impl<T: Real> Simplified<T> {
         }
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
-        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[27]))) * k[26];
         let t35 = t32 - t34 * t34;
         let out_disc3 = t35;
         if !(out_disc3 >= self.tol[3]) {
@@ -1012,7 +1029,7 @@ impl<T: Real> Simplified<T> {
         let t1 = s.x[0] - k[20];
         let t2 = t1 * t1;
         let t3 = t0 + t2;
-        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
+        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[25] - k[18]) * k[26];
         let t7 = t3 - t5 * t5;
         let out_disc1 = t7;
         if !(out_disc1 >= self.tol[3]) {
@@ -1023,8 +1040,8 @@ impl<T: Real> Simplified<T> {
         let t21 = t19 - t20 - k[20];
         let t22 = t0 + t21 * t21;
         let t24 = s.x[0] * (s.x[0] - k[9]);
-        let t25 = t0 + k[27];
-        let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
+        let t25 = t0 + k[28];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[27]) + t25)) * k[26];
         let t27 = t22 - t26 * t26;
         let out_disc2 = t27;
         if !(out_disc2 >= self.tol[3]) {
@@ -1032,7 +1049,7 @@ impl<T: Real> Simplified<T> {
         }
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
-        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[27]))) * k[26];
         let t35 = t32 - t34 * t34;
         let out_disc3 = t35;
         if !(out_disc3 >= self.tol[3]) {
@@ -1171,7 +1188,7 @@ impl<T: Real> Simplified<T> {
         let t1 = s.x[0] - k[20];
         let t2 = t1 * t1;
         let t3 = t0 + t2;
-        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
+        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[25] - k[18]) * k[26];
         let t7 = t3 - t5 * t5;
         let out_disc1 = t7;
         if !(out_disc1 >= self.tol[3]) {
@@ -1182,8 +1199,8 @@ impl<T: Real> Simplified<T> {
         let t21 = t19 - t20 - k[20];
         let t22 = t0 + t21 * t21;
         let t24 = s.x[0] * (s.x[0] - k[9]);
-        let t25 = t0 + k[27];
-        let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
+        let t25 = t0 + k[28];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[27]) + t25)) * k[26];
         let t27 = t22 - t26 * t26;
         let out_disc2 = t27;
         if !(out_disc2 >= self.tol[3]) {
@@ -1191,7 +1208,7 @@ impl<T: Real> Simplified<T> {
         }
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
-        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[27]))) * k[26];
         let t35 = t32 - t34 * t34;
         let out_disc3 = t35;
         if !(out_disc3 >= self.tol[3]) {
@@ -1323,7 +1340,7 @@ impl<T: Real> Simplified<T> {
         let t1 = s.x[0] - k[20];
         let t2 = t1 * t1;
         let t3 = t0 + t2;
-        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[24] - k[18]) * k[25];
+        let t5 = (t0 + (s.x[1] * s.x[1] + t2) + k[25] - k[18]) * k[26];
         let t7 = t3 - t5 * t5;
         let out_disc1 = t7;
         if !(out_disc1 >= self.tol[3]) {
@@ -1334,8 +1351,8 @@ impl<T: Real> Simplified<T> {
         let t21 = t19 - t20 - k[20];
         let t22 = t0 + t21 * t21;
         let t24 = s.x[0] * (s.x[0] - k[9]);
-        let t25 = t0 + k[27];
-        let t26 = (t24 + (s.x[1] * (s.x[1] + k[26]) + t25)) * k[25];
+        let t25 = t0 + k[28];
+        let t26 = (t24 + (s.x[1] * (s.x[1] + k[27]) + t25)) * k[26];
         let t27 = t22 - t26 * t26;
         let out_disc2 = t27;
         if !(out_disc2 >= self.tol[3]) {
@@ -1343,7 +1360,7 @@ impl<T: Real> Simplified<T> {
         }
         let t31 = k[9] - t20 - t19;
         let t32 = t0 + t31 * t31;
-        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[26]))) * k[25];
+        let t34 = (t24 + (t25 + s.x[1] * (s.x[1] - k[27]))) * k[26];
         let t35 = t32 - t34 * t34;
         let out_disc3 = t35;
         if !(out_disc3 >= self.tol[3]) {
@@ -1478,145 +1495,149 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let (t5, t6) = th[1].sin_cos_poly();
+        let (t7, t8) = th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[0] * t1;
-        let t9 = k[21] - t8;
-        let t10 = k[11] + t6 * k[13];
-        let t11 = t9 - t3 * k[15];
-        let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t20 = t10 * t17 + t4 * t15;
-        let t14 = t9 - t7;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
-        let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
-        let out_fk_disc = t26;
+        let t9 = t8 * k[15];
+        let t5 = k[0] * t1;
+        let t6 = k[21] - t5;
+        let t11 = k[11] + t8 * k[13];
+        let t14 = t6 - t3 * k[15];
+        let t19 = t4 * (t9 - t6) - t11 * t14;
+        let t26 = t19 * t19;
+        let t15 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t22 = t11 * t15 + t4 * t12;
+        let t10 = t6 - t9;
+        let t23 = t12 * t14 - t10 * t15;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t16 = t14 * t14 + t4 * t4 + t15 * t15;
+        let t17 = t4 * t13 + t11 * t16;
+        let t24 = t10 * t16 - t14 * t13;
+        let t18 = -t17;
+        let t28 = t23 * t18 - t22 * t24;
+        let t29 = t26 * (t27 * k[22] - (t17 * t17 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t19;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t20 * t28;
-        let t30 = t19 - t29;
-        let t31 = t12 * t28;
-        let t32 = t0 * t30 - t1 * t31;
-        let t36 = t22 - t21 * t28;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
-        let t33 = t27 * (T::from_f64(1.0) / t26);
-        let t34 = k[0] * t33;
-        let t35 = t32 * t34;
-        let t73 = t33 * (k[16] * (t58 * t35));
-        let t40 = t11 * t31 + t17 * t30;
-        let t41 = t15 * t30 + t14 * t31;
-        let t42 = t21 + t40 - t41;
-        let t74 = t33 * (k[16] * (t42 * t35));
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
-        let t75 = t33 * (k[16] * (t39 * t35));
-        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
-        let out_pd1 = t76;
+        let t21 = t18 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t22 * t32;
+        let t34 = t21 - t33;
+        let t35 = t19 * t32;
+        let t36 = t0 * t34 - t1 * t35;
+        let t40 = t25 - t23 * t32;
+        let t60 = t4 * (t33 - t21) - t14 * t40;
+        let t61 = t10 * t40 - t11 * t34;
+        let t62 = t19 - t60 - t61;
+        let t37 = t30 * (T::from_f64(1.0) / t29) * (t19 + t19);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t77 = t37 * (k[16] * (t62 * t39));
+        let t44 = t14 * t35 + t15 * t34;
+        let t45 = t12 * t34 + t10 * t35;
+        let t46 = t23 + t44 - t45;
+        let t78 = t37 * (k[16] * (t46 * t39));
+        let t41 = t15 * t40 - t4 * t35;
+        let t42 = t11 * t35 + t12 * t40;
+        let t43 = t22 - t41 + t42;
+        let t79 = t37 * (k[16] * (t43 * t39));
+        let t80 = k[7] + t36 * (k[0] * (t62 * t77 + t46 * t78 + t43 * t79));
+        let out_pd1 = t80;
         if !(out_pd1 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
-            - T::from_f64(0.5) * (t30 - t14);
-        let t45 = t31 + t15;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t34;
-        let t80 = t33 * (k[16] * (t56 * t47));
-        let t81 = -t40;
-        let t82 = t33 * (k[16] * (t81 * t47));
-        let t83 = t33 * (k[16] * (t37 * t47));
-        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
-        let t77 = T::from_f64(1.0) / t76;
-        let t79 = t78 * t77;
-        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
-        let out_pd2 = t84;
+        let t48 = T::from_f64(0.8660254037844386) * (t40 - t11)
+            - T::from_f64(0.5) * (t34 - t10);
+        let t49 = t35 + t12;
+        let t50 = t7 * t48 - t8 * t49;
+        let t51 = t50 * t38;
+        let t84 = t37 * (k[16] * (t60 * t51));
+        let t85 = -t44;
+        let t86 = t37 * (k[16] * (t85 * t51));
+        let t87 = t37 * (k[16] * (t41 * t51));
+        let t82 = t50 * (k[0] * (t60 * t77 - t44 * t78 + t41 * t79));
+        let t81 = T::from_f64(1.0) / t80;
+        let t83 = t82 * t81;
+        let t88 = k[7] + t50 * (k[0] * (t60 * t84 + t85 * t86 + t41 * t87)) - t82 * t83;
+        let out_pd2 = t88;
         if !(out_pd2 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t49 = T::from_f64(-0.5) * (t30 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t36);
-        let t50 = t31 + t17;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t34;
-        let t91 = -t38;
-        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
-        let t88 = t87 * t77;
-        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
-        let t85 = T::from_f64(1.0) / t84;
-        let t90 = t85 * t89;
-        let t92 = k[7]
-            + t51
+        let t53 = T::from_f64(-0.5) * (t34 - t14)
+            - T::from_f64(0.8660254037844386) * (t4 + t40);
+        let t54 = t35 + t15;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t38;
+        let t95 = -t42;
+        let t91 = t55 * (k[0] * (t61 * t77 + t45 * t78 - t42 * t79));
+        let t92 = t91 * t81;
+        let t93 = t55 * (k[0] * (t61 * t84 + t45 * t86 - t42 * t87)) - t82 * t92;
+        let t89 = T::from_f64(1.0) / t88;
+        let t94 = t89 * t93;
+        let t96 = k[7]
+            + t55
                 * (k[0]
-                    * (t57 * (t33 * (k[16] * (t57 * t52)))
-                        + t41 * (t33 * (k[16] * (t41 * t52)))
-                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
-        let out_pd3 = t92;
+                    * (t61 * (t37 * (k[16] * (t61 * t56)))
+                        + t45 * (t37 * (k[16] * (t45 * t56)))
+                        + t95 * (t37 * (k[16] * (t95 * t56))))) - t91 * t92 - t93 * t94;
+        let out_pd3 = t96;
         if !(out_pd3 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t43 = thd[0] * t35;
-        let t48 = thd[1] * t47;
-        let t53 = thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
-        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
-        let t61 = thd[0]
-            * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
-                + thd[0] * (k[0] + t1 * t30 + t0 * t31));
-        let t62 = t60 + k[0] * t61;
-        let t63 = T::from_f64(0.8660254037844386) * t54;
-        let t64 = T::from_f64(0.5) * t55;
-        let t65 = thd[1]
-            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
-                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
-        let t66 = t60 + k[0] * t65;
-        let t67 = thd[2]
-            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
-                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
-        let t68 = t60 + k[0] * t67;
-        let t69 = k[16] * (t33 * (t39 * t62 + t37 * t66 - t38 * t68));
-        let t70 = k[16] * (t33 * (t42 * t62 - t40 * t66 + t41 * t68));
-        let t71 = k[17] + k[16] * (t33 * (t58 * t62 + t56 * t66 + t57 * t68));
-        let t72 = tau[0]
+        let t47 = thd[0] * t39;
+        let t52 = thd[1] * t51;
+        let t57 = thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t43 * t47 + t41 * t52 - t42 * t57;
+        let t63 = t62 * t47 + t60 * t52 + t61 * t57;
+        let t64 = t58 * t58 + t59 * t59 + t63 * t63;
+        let t65 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t63 + t0 * t59)
+                + thd[0] * (k[0] + t1 * t34 + t0 * t35));
+        let t66 = t64 + k[0] * t65;
+        let t67 = T::from_f64(0.8660254037844386) * t58;
+        let t68 = T::from_f64(0.5) * t59;
+        let t69 = thd[1]
+            * (T::from_f64(2.0) * (t8 * t63 + t7 * (t67 - t68))
+                + thd[1] * (k[0] + t8 * t48 + t7 * t49));
+        let t70 = t64 + k[0] * t69;
+        let t71 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t63 - t2 * (t68 + t67))
+                + thd[2] * (k[0] + t3 * t53 + t2 * t54));
+        let t72 = t64 + k[0] * t71;
+        let t73 = k[16] * (t37 * (t43 * t66 + t41 * t70 - t42 * t72));
+        let t74 = k[16] * (t37 * (t46 * t66 - t44 * t70 + t45 * t72));
+        let t75 = k[17] + k[16] * (t37 * (t62 * t66 + t60 * t70 + t61 * t72));
+        let t76 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
-        let t86 = tau[1]
+                + (t39 * (t43 * t73 + t46 * t74 + t62 * t75) - t1 * k[8]));
+        let t90 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
-        let t93 = T::from_f64(1.0) / t92
+                + (t51 * (t41 * t73 - t44 * t74 + t60 * t75) - t8 * k[8])) - t76 * t83;
+        let t97 = T::from_f64(1.0) / t96
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t52 * (t41 * t70 - t38 * t69 + t57 * t71) - t3 * k[8]))
-                - t72 * t88 - t90 * t86);
-        let t94 = t85 * t86 - t90 * t93;
-        let t95 = t72 * t77 - t79 * t94 - t88 * t93;
-        let out_acc1 = t95;
-        let out_acc2 = t94;
-        let out_acc3 = t93;
+                    + (t56 * (t45 * t74 - t42 * t73 + t61 * t75) - t3 * k[8]))
+                - t76 * t92 - t94 * t90);
+        let t98 = t89 * t90 - t94 * t97;
+        let t99 = t76 * t81 - t83 * t98 - t92 * t97;
+        let out_acc1 = t99;
+        let out_acc2 = t98;
+        let out_acc3 = t97;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1645,160 +1666,164 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let (t5, t6) = th[1].sin_cos_poly();
+        let (t7, t8) = th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[0] * t1;
-        let t9 = k[21] - t8;
-        let t10 = k[11] + t6 * k[13];
-        let t11 = t9 - t3 * k[15];
-        let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t20 = t10 * t17 + t4 * t15;
-        let t14 = t9 - t7;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
-        let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
-        let out_fk_disc = t26;
+        let t9 = t8 * k[15];
+        let t5 = k[0] * t1;
+        let t6 = k[21] - t5;
+        let t11 = k[11] + t8 * k[13];
+        let t14 = t6 - t3 * k[15];
+        let t19 = t4 * (t9 - t6) - t11 * t14;
+        let t26 = t19 * t19;
+        let t15 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t22 = t11 * t15 + t4 * t12;
+        let t10 = t6 - t9;
+        let t23 = t12 * t14 - t10 * t15;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t16 = t14 * t14 + t4 * t4 + t15 * t15;
+        let t17 = t4 * t13 + t11 * t16;
+        let t24 = t10 * t16 - t14 * t13;
+        let t18 = -t17;
+        let t28 = t23 * t18 - t22 * t24;
+        let t29 = t26 * (t27 * k[22] - (t17 * t17 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t19;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t20 * t28;
-        let t30 = t19 - t29;
-        let t31 = t12 * t28;
-        let t32 = t0 * t30 - t1 * t31;
-        let t36 = t22 - t21 * t28;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
-        let t33 = t27 * (T::from_f64(1.0) / t26);
-        let t34 = k[0] * t33;
-        let t35 = t32 * t34;
-        let t73 = t33 * (k[16] * (t58 * t35));
-        let t40 = t11 * t31 + t17 * t30;
-        let t41 = t15 * t30 + t14 * t31;
-        let t42 = t21 + t40 - t41;
-        let t74 = t33 * (k[16] * (t42 * t35));
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
-        let t75 = t33 * (k[16] * (t39 * t35));
-        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
-        let out_pd1 = t76;
+        let t21 = t18 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t22 * t32;
+        let t34 = t21 - t33;
+        let t35 = t19 * t32;
+        let t36 = t0 * t34 - t1 * t35;
+        let t40 = t25 - t23 * t32;
+        let t60 = t4 * (t33 - t21) - t14 * t40;
+        let t61 = t10 * t40 - t11 * t34;
+        let t62 = t19 - t60 - t61;
+        let t37 = t30 * (T::from_f64(1.0) / t29) * (t19 + t19);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t77 = t37 * (k[16] * (t62 * t39));
+        let t44 = t14 * t35 + t15 * t34;
+        let t45 = t12 * t34 + t10 * t35;
+        let t46 = t23 + t44 - t45;
+        let t78 = t37 * (k[16] * (t46 * t39));
+        let t41 = t15 * t40 - t4 * t35;
+        let t42 = t11 * t35 + t12 * t40;
+        let t43 = t22 - t41 + t42;
+        let t79 = t37 * (k[16] * (t43 * t39));
+        let t80 = k[7] + t36 * (k[0] * (t62 * t77 + t46 * t78 + t43 * t79));
+        let out_pd1 = t80;
         if !(out_pd1 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
-            - T::from_f64(0.5) * (t30 - t14);
-        let t45 = t31 + t15;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t34;
-        let t80 = t33 * (k[16] * (t56 * t47));
-        let t81 = -t40;
-        let t82 = t33 * (k[16] * (t81 * t47));
-        let t83 = t33 * (k[16] * (t37 * t47));
-        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
-        let t77 = T::from_f64(1.0) / t76;
-        let t79 = t78 * t77;
-        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
-        let out_pd2 = t84;
+        let t48 = T::from_f64(0.8660254037844386) * (t40 - t11)
+            - T::from_f64(0.5) * (t34 - t10);
+        let t49 = t35 + t12;
+        let t50 = t7 * t48 - t8 * t49;
+        let t51 = t50 * t38;
+        let t84 = t37 * (k[16] * (t60 * t51));
+        let t85 = -t44;
+        let t86 = t37 * (k[16] * (t85 * t51));
+        let t87 = t37 * (k[16] * (t41 * t51));
+        let t82 = t50 * (k[0] * (t60 * t77 - t44 * t78 + t41 * t79));
+        let t81 = T::from_f64(1.0) / t80;
+        let t83 = t82 * t81;
+        let t88 = k[7] + t50 * (k[0] * (t60 * t84 + t85 * t86 + t41 * t87)) - t82 * t83;
+        let out_pd2 = t88;
         if !(out_pd2 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t49 = T::from_f64(-0.5) * (t30 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t36);
-        let t50 = t31 + t17;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t34;
-        let t91 = -t38;
-        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
-        let t88 = t87 * t77;
-        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
-        let t85 = T::from_f64(1.0) / t84;
-        let t90 = t85 * t89;
-        let t92 = k[7]
-            + t51
+        let t53 = T::from_f64(-0.5) * (t34 - t14)
+            - T::from_f64(0.8660254037844386) * (t4 + t40);
+        let t54 = t35 + t15;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t38;
+        let t95 = -t42;
+        let t91 = t55 * (k[0] * (t61 * t77 + t45 * t78 - t42 * t79));
+        let t92 = t91 * t81;
+        let t93 = t55 * (k[0] * (t61 * t84 + t45 * t86 - t42 * t87)) - t82 * t92;
+        let t89 = T::from_f64(1.0) / t88;
+        let t94 = t89 * t93;
+        let t96 = k[7]
+            + t55
                 * (k[0]
-                    * (t57 * (t33 * (k[16] * (t57 * t52)))
-                        + t41 * (t33 * (k[16] * (t41 * t52)))
-                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
-        let out_pd3 = t92;
+                    * (t61 * (t37 * (k[16] * (t61 * t56)))
+                        + t45 * (t37 * (k[16] * (t45 * t56)))
+                        + t95 * (t37 * (k[16] * (t95 * t56))))) - t91 * t92 - t93 * t94;
+        let out_pd3 = t96;
         if !(out_pd3 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t43 = thd[0] * t35;
-        let t48 = thd[1] * t47;
-        let t53 = thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
-        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
-        let t61 = thd[0]
-            * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
-                + thd[0] * (k[0] + t1 * t30 + t0 * t31));
-        let t62 = t60 + k[0] * t61;
-        let t63 = T::from_f64(0.8660254037844386) * t54;
-        let t64 = T::from_f64(0.5) * t55;
-        let t65 = thd[1]
-            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
-                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
-        let t66 = t60 + k[0] * t65;
-        let t67 = thd[2]
-            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
-                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
-        let t68 = t60 + k[0] * t67;
-        let t69 = k[16] * (t33 * (t39 * t62 + t37 * t66 - t38 * t68));
-        let t70 = k[16] * (t33 * (t42 * t62 - t40 * t66 + t41 * t68));
-        let t71 = k[17] + k[16] * (t33 * (t58 * t62 + t56 * t66 + t57 * t68));
-        let t72 = tau[0]
+        let t47 = thd[0] * t39;
+        let t52 = thd[1] * t51;
+        let t57 = thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t43 * t47 + t41 * t52 - t42 * t57;
+        let t63 = t62 * t47 + t60 * t52 + t61 * t57;
+        let t64 = t58 * t58 + t59 * t59 + t63 * t63;
+        let t65 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t63 + t0 * t59)
+                + thd[0] * (k[0] + t1 * t34 + t0 * t35));
+        let t66 = t64 + k[0] * t65;
+        let t67 = T::from_f64(0.8660254037844386) * t58;
+        let t68 = T::from_f64(0.5) * t59;
+        let t69 = thd[1]
+            * (T::from_f64(2.0) * (t8 * t63 + t7 * (t67 - t68))
+                + thd[1] * (k[0] + t8 * t48 + t7 * t49));
+        let t70 = t64 + k[0] * t69;
+        let t71 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t63 - t2 * (t68 + t67))
+                + thd[2] * (k[0] + t3 * t53 + t2 * t54));
+        let t72 = t64 + k[0] * t71;
+        let t73 = k[16] * (t37 * (t43 * t66 + t41 * t70 - t42 * t72));
+        let t74 = k[16] * (t37 * (t46 * t66 - t44 * t70 + t45 * t72));
+        let t75 = k[17] + k[16] * (t37 * (t62 * t66 + t60 * t70 + t61 * t72));
+        let t76 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
-        let t86 = tau[1]
+                + (t39 * (t43 * t73 + t46 * t74 + t62 * t75) - t1 * k[8]));
+        let t90 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
-        let t93 = T::from_f64(1.0) / t92
+                + (t51 * (t41 * t73 - t44 * t74 + t60 * t75) - t8 * k[8])) - t76 * t83;
+        let t97 = T::from_f64(1.0) / t96
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t52 * (t41 * t70 - t38 * t69 + t57 * t71) - t3 * k[8]))
-                - t72 * t88 - t90 * t86);
-        let t94 = t85 * t86 - t90 * t93;
-        let t95 = t72 * t77 - t79 * t94 - t88 * t93;
-        let out_acc1 = t95;
-        let out_acc2 = t94;
-        let out_acc3 = t93;
+                    + (t56 * (t45 * t74 - t42 * t73 + t61 * t75) - t3 * k[8]))
+                - t76 * t92 - t94 * t90);
+        let t98 = t89 * t90 - t94 * t97;
+        let t99 = t76 * t81 - t83 * t98 - t92 * t97;
+        let out_acc1 = t99;
+        let out_acc2 = t98;
+        let out_acc3 = t97;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t96 = t60 + k[0] * (t61 + t32 * t95);
-        let t97 = t60 + k[0] * (t65 + t46 * t94);
-        let t98 = t60 + k[0] * (t67 + t51 * t93);
+        let t100 = t64 + k[0] * (t65 + t36 * t99);
+        let t101 = t64 + k[0] * (t69 + t50 * t98);
+        let t102 = t64 + k[0] * (t71 + t55 * t97);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [k[20] + t8 + t30, t36, k[23] * t0 - t31],
-                xd: [t55, t54, t59],
+                x: [k[20] + t5 + t34, t40, k[24] * t0 - t35],
+                xd: [t59, t58, t63],
                 xdd: [
-                    t33 * (t39 * t96 + t37 * t97 + t91 * t98),
-                    t33 * (t42 * t96 + t81 * t97 + t41 * t98),
-                    t33 * (t58 * t96 + t56 * t97 + t57 * t98),
+                    t37 * (t43 * t100 + t41 * t101 + t95 * t102),
+                    t37 * (t46 * t100 + t85 * t101 + t45 * t102),
+                    t37 * (t62 * t100 + t60 * t101 + t61 * t102),
                 ],
             },
         ))
@@ -1829,145 +1854,149 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let (t5, t6) = th[1].sin_cos_poly();
+        let (t7, t8) = th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[0] * t1;
-        let t9 = k[21] - t8;
-        let t10 = k[11] + t6 * k[13];
-        let t11 = t9 - t3 * k[15];
-        let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t20 = t10 * t17 + t4 * t15;
-        let t14 = t9 - t7;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
-        let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
-        let out_fk_disc = t26;
+        let t9 = t8 * k[15];
+        let t5 = k[0] * t1;
+        let t6 = k[21] - t5;
+        let t11 = k[11] + t8 * k[13];
+        let t14 = t6 - t3 * k[15];
+        let t19 = t4 * (t9 - t6) - t11 * t14;
+        let t26 = t19 * t19;
+        let t15 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t22 = t11 * t15 + t4 * t12;
+        let t10 = t6 - t9;
+        let t23 = t12 * t14 - t10 * t15;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t16 = t14 * t14 + t4 * t4 + t15 * t15;
+        let t17 = t4 * t13 + t11 * t16;
+        let t24 = t10 * t16 - t14 * t13;
+        let t18 = -t17;
+        let t28 = t23 * t18 - t22 * t24;
+        let t29 = t26 * (t27 * k[22] - (t17 * t17 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t19;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t20 * t28;
-        let t30 = t19 - t29;
-        let t31 = t12 * t28;
-        let t32 = t0 * t30 - t1 * t31;
-        let t36 = t22 - t21 * t28;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
-        let t33 = t27 * (T::from_f64(1.0) / t26);
-        let t34 = k[0] * t33;
-        let t35 = t32 * t34;
-        let t73 = t33 * (k[16] * (t58 * t35));
-        let t40 = t11 * t31 + t17 * t30;
-        let t41 = t15 * t30 + t14 * t31;
-        let t42 = t21 + t40 - t41;
-        let t74 = t33 * (k[16] * (t42 * t35));
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
-        let t75 = t33 * (k[16] * (t39 * t35));
-        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
-        let out_pd1 = t76;
+        let t21 = t18 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t22 * t32;
+        let t34 = t21 - t33;
+        let t35 = t19 * t32;
+        let t36 = t0 * t34 - t1 * t35;
+        let t40 = t25 - t23 * t32;
+        let t60 = t4 * (t33 - t21) - t14 * t40;
+        let t61 = t10 * t40 - t11 * t34;
+        let t62 = t19 - t60 - t61;
+        let t37 = t30 * (T::from_f64(1.0) / t29) * (t19 + t19);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t77 = t37 * (k[16] * (t62 * t39));
+        let t44 = t14 * t35 + t15 * t34;
+        let t45 = t12 * t34 + t10 * t35;
+        let t46 = t23 + t44 - t45;
+        let t78 = t37 * (k[16] * (t46 * t39));
+        let t41 = t15 * t40 - t4 * t35;
+        let t42 = t11 * t35 + t12 * t40;
+        let t43 = t22 - t41 + t42;
+        let t79 = t37 * (k[16] * (t43 * t39));
+        let t80 = k[7] + t36 * (k[0] * (t62 * t77 + t46 * t78 + t43 * t79));
+        let out_pd1 = t80;
         if !(out_pd1 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
-            - T::from_f64(0.5) * (t30 - t14);
-        let t45 = t31 + t15;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t34;
-        let t80 = t33 * (k[16] * (t56 * t47));
-        let t81 = -t40;
-        let t82 = t33 * (k[16] * (t81 * t47));
-        let t83 = t33 * (k[16] * (t37 * t47));
-        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
-        let t77 = T::from_f64(1.0) / t76;
-        let t79 = t78 * t77;
-        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
-        let out_pd2 = t84;
+        let t48 = T::from_f64(0.8660254037844386) * (t40 - t11)
+            - T::from_f64(0.5) * (t34 - t10);
+        let t49 = t35 + t12;
+        let t50 = t7 * t48 - t8 * t49;
+        let t51 = t50 * t38;
+        let t84 = t37 * (k[16] * (t60 * t51));
+        let t85 = -t44;
+        let t86 = t37 * (k[16] * (t85 * t51));
+        let t87 = t37 * (k[16] * (t41 * t51));
+        let t82 = t50 * (k[0] * (t60 * t77 - t44 * t78 + t41 * t79));
+        let t81 = T::from_f64(1.0) / t80;
+        let t83 = t82 * t81;
+        let t88 = k[7] + t50 * (k[0] * (t60 * t84 + t85 * t86 + t41 * t87)) - t82 * t83;
+        let out_pd2 = t88;
         if !(out_pd2 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t49 = T::from_f64(-0.5) * (t30 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t36);
-        let t50 = t31 + t17;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t34;
-        let t91 = -t38;
-        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
-        let t88 = t87 * t77;
-        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
-        let t85 = T::from_f64(1.0) / t84;
-        let t90 = t85 * t89;
-        let t92 = k[7]
-            + t51
+        let t53 = T::from_f64(-0.5) * (t34 - t14)
+            - T::from_f64(0.8660254037844386) * (t4 + t40);
+        let t54 = t35 + t15;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t38;
+        let t95 = -t42;
+        let t91 = t55 * (k[0] * (t61 * t77 + t45 * t78 - t42 * t79));
+        let t92 = t91 * t81;
+        let t93 = t55 * (k[0] * (t61 * t84 + t45 * t86 - t42 * t87)) - t82 * t92;
+        let t89 = T::from_f64(1.0) / t88;
+        let t94 = t89 * t93;
+        let t96 = k[7]
+            + t55
                 * (k[0]
-                    * (t57 * (t33 * (k[16] * (t57 * t52)))
-                        + t41 * (t33 * (k[16] * (t41 * t52)))
-                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
-        let out_pd3 = t92;
+                    * (t61 * (t37 * (k[16] * (t61 * t56)))
+                        + t45 * (t37 * (k[16] * (t45 * t56)))
+                        + t95 * (t37 * (k[16] * (t95 * t56))))) - t91 * t92 - t93 * t94;
+        let out_pd3 = t96;
         if !(out_pd3 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t43 = thd[0] * t35;
-        let t48 = thd[1] * t47;
-        let t53 = thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
-        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
-        let t61 = thd[0]
-            * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
-                + thd[0] * (k[0] + t1 * t30 + t0 * t31));
-        let t62 = t60 + k[0] * t61;
-        let t63 = T::from_f64(0.8660254037844386) * t54;
-        let t64 = T::from_f64(0.5) * t55;
-        let t65 = thd[1]
-            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
-                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
-        let t66 = t60 + k[0] * t65;
-        let t67 = thd[2]
-            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
-                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
-        let t68 = t60 + k[0] * t67;
-        let t69 = k[16] * (t33 * (t39 * t62 + t37 * t66 - t38 * t68)) - h_ext[0];
-        let t70 = k[16] * (t33 * (t42 * t62 - t40 * t66 + t41 * t68)) - h_ext[1];
-        let t71 = k[17] + k[16] * (t33 * (t58 * t62 + t56 * t66 + t57 * t68)) - h_ext[2];
-        let t72 = tau[0]
+        let t47 = thd[0] * t39;
+        let t52 = thd[1] * t51;
+        let t57 = thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t43 * t47 + t41 * t52 - t42 * t57;
+        let t63 = t62 * t47 + t60 * t52 + t61 * t57;
+        let t64 = t58 * t58 + t59 * t59 + t63 * t63;
+        let t65 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t63 + t0 * t59)
+                + thd[0] * (k[0] + t1 * t34 + t0 * t35));
+        let t66 = t64 + k[0] * t65;
+        let t67 = T::from_f64(0.8660254037844386) * t58;
+        let t68 = T::from_f64(0.5) * t59;
+        let t69 = thd[1]
+            * (T::from_f64(2.0) * (t8 * t63 + t7 * (t67 - t68))
+                + thd[1] * (k[0] + t8 * t48 + t7 * t49));
+        let t70 = t64 + k[0] * t69;
+        let t71 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t63 - t2 * (t68 + t67))
+                + thd[2] * (k[0] + t3 * t53 + t2 * t54));
+        let t72 = t64 + k[0] * t71;
+        let t73 = k[16] * (t37 * (t43 * t66 + t41 * t70 - t42 * t72)) - h_ext[0];
+        let t74 = k[16] * (t37 * (t46 * t66 - t44 * t70 + t45 * t72)) - h_ext[1];
+        let t75 = k[17] + k[16] * (t37 * (t62 * t66 + t60 * t70 + t61 * t72)) - h_ext[2];
+        let t76 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
-        let t86 = tau[1]
+                + (t39 * (t43 * t73 + t46 * t74 + t62 * t75) - t1 * k[8]));
+        let t90 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
-        let t93 = T::from_f64(1.0) / t92
+                + (t51 * (t41 * t73 - t44 * t74 + t60 * t75) - t8 * k[8])) - t76 * t83;
+        let t97 = T::from_f64(1.0) / t96
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t52 * (t41 * t70 - t38 * t69 + t57 * t71) - t3 * k[8]))
-                - t72 * t88 - t90 * t86);
-        let t94 = t85 * t86 - t90 * t93;
-        let t95 = t72 * t77 - t79 * t94 - t88 * t93;
-        let out_acc1 = t95;
-        let out_acc2 = t94;
-        let out_acc3 = t93;
+                    + (t56 * (t45 * t74 - t42 * t73 + t61 * t75) - t3 * k[8]))
+                - t76 * t92 - t94 * t90);
+        let t98 = t89 * t90 - t94 * t97;
+        let t99 = t76 * t81 - t83 * t98 - t92 * t97;
+        let out_acc1 = t99;
+        let out_acc2 = t98;
+        let out_acc3 = t97;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -1999,160 +2028,164 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let (t5, t6) = th[1].sin_cos_poly();
+        let (t7, t8) = th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[0] * t1;
-        let t9 = k[21] - t8;
-        let t10 = k[11] + t6 * k[13];
-        let t11 = t9 - t3 * k[15];
-        let t12 = t4 * (t7 - t9) - t10 * t11;
-        let t24 = t12 * t12;
-        let t17 = k[0] * (t0 - t2);
-        let t15 = k[0] * (t0 - t5);
-        let t20 = t10 * t17 + t4 * t15;
-        let t14 = t9 - t7;
-        let t21 = t15 * t11 - t14 * t17;
-        let t25 = t20 * t20 + t21 * t21 + t24;
-        let out_gram_z = t24 * t25;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t13 = T::from_f64(0.5) / t12;
-        let t16 = t14 * t14 + t10 * t10 + t15 * t15;
-        let t18 = t11 * t11 + t4 * t4 + t17 * t17;
-        let t19 = t13 * -(t4 * t16 + t10 * t18);
-        let t22 = t13 * (t14 * t18 - t11 * t16);
-        let t23 = t20 * t19 + t21 * t22;
-        let t26 = t23 * t23 - t25 * (t19 * t19 + t22 * t22 - k[18]);
-        let out_fk_disc = t26;
+        let t9 = t8 * k[15];
+        let t5 = k[0] * t1;
+        let t6 = k[21] - t5;
+        let t11 = k[11] + t8 * k[13];
+        let t14 = t6 - t3 * k[15];
+        let t19 = t4 * (t9 - t6) - t11 * t14;
+        let t26 = t19 * t19;
+        let t15 = k[0] * (t0 - t2);
+        let t12 = k[0] * (t0 - t7);
+        let t22 = t11 * t15 + t4 * t12;
+        let t10 = t6 - t9;
+        let t23 = t12 * t14 - t10 * t15;
+        let t27 = t22 * t22 + t23 * t23 + t26;
+        let t13 = t10 * t10 + t11 * t11 + t12 * t12;
+        let t16 = t14 * t14 + t4 * t4 + t15 * t15;
+        let t17 = t4 * t13 + t11 * t16;
+        let t24 = t10 * t16 - t14 * t13;
+        let t18 = -t17;
+        let t28 = t23 * t18 - t22 * t24;
+        let t29 = t26 * (t27 * k[22] - (t17 * t17 + t24 * t24)) - t28 * t28;
+        let out_fk_disc = t29;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t27 = t12.sign() * t26.sqrt();
-        let out_det_phi_x = -t27;
+        let out_gram_z = t26 * t27;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t19;
+        let t30 = t29.sqrt();
+        let t31 = t20 * t30;
+        let out_det_phi_x = -t31;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t28 = (t23 + t27) * (T::from_f64(1.0) / t25);
-        let t29 = t20 * t28;
-        let t30 = t19 - t29;
-        let t31 = t12 * t28;
-        let t32 = t0 * t30 - t1 * t31;
-        let t36 = t22 - t21 * t28;
-        let t56 = t4 * (t29 - t19) - t11 * t36;
-        let t57 = t14 * t36 - t10 * t30;
-        let t58 = t12 - t56 - t57;
-        let t33 = t27 * (T::from_f64(1.0) / t26);
-        let t34 = k[0] * t33;
-        let t35 = t32 * t34;
-        let t73 = t33 * (k[16] * (t58 * t35));
-        let t40 = t11 * t31 + t17 * t30;
-        let t41 = t15 * t30 + t14 * t31;
-        let t42 = t21 + t40 - t41;
-        let t74 = t33 * (k[16] * (t42 * t35));
-        let t37 = t17 * t36 - t4 * t31;
-        let t38 = t10 * t31 + t15 * t36;
-        let t39 = t20 - t37 + t38;
-        let t75 = t33 * (k[16] * (t39 * t35));
-        let t76 = k[7] + t32 * (k[0] * (t58 * t73 + t42 * t74 + t39 * t75));
-        let out_pd1 = t76;
+        let t21 = t18 * t20;
+        let t25 = t24 * t20;
+        let t32 = (t22 * t21 + t23 * t25 + t31) * (T::from_f64(1.0) / t27);
+        let t33 = t22 * t32;
+        let t34 = t21 - t33;
+        let t35 = t19 * t32;
+        let t36 = t0 * t34 - t1 * t35;
+        let t40 = t25 - t23 * t32;
+        let t60 = t4 * (t33 - t21) - t14 * t40;
+        let t61 = t10 * t40 - t11 * t34;
+        let t62 = t19 - t60 - t61;
+        let t37 = t30 * (T::from_f64(1.0) / t29) * (t19 + t19);
+        let t38 = k[0] * t37;
+        let t39 = t36 * t38;
+        let t77 = t37 * (k[16] * (t62 * t39));
+        let t44 = t14 * t35 + t15 * t34;
+        let t45 = t12 * t34 + t10 * t35;
+        let t46 = t23 + t44 - t45;
+        let t78 = t37 * (k[16] * (t46 * t39));
+        let t41 = t15 * t40 - t4 * t35;
+        let t42 = t11 * t35 + t12 * t40;
+        let t43 = t22 - t41 + t42;
+        let t79 = t37 * (k[16] * (t43 * t39));
+        let t80 = k[7] + t36 * (k[0] * (t62 * t77 + t46 * t78 + t43 * t79));
+        let out_pd1 = t80;
         if !(out_pd1 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t44 = T::from_f64(0.8660254037844386) * (t36 - t10)
-            - T::from_f64(0.5) * (t30 - t14);
-        let t45 = t31 + t15;
-        let t46 = t5 * t44 - t6 * t45;
-        let t47 = t46 * t34;
-        let t80 = t33 * (k[16] * (t56 * t47));
-        let t81 = -t40;
-        let t82 = t33 * (k[16] * (t81 * t47));
-        let t83 = t33 * (k[16] * (t37 * t47));
-        let t78 = t46 * (k[0] * (t56 * t73 - t40 * t74 + t37 * t75));
-        let t77 = T::from_f64(1.0) / t76;
-        let t79 = t78 * t77;
-        let t84 = k[7] + t46 * (k[0] * (t56 * t80 + t81 * t82 + t37 * t83)) - t78 * t79;
-        let out_pd2 = t84;
+        let t48 = T::from_f64(0.8660254037844386) * (t40 - t11)
+            - T::from_f64(0.5) * (t34 - t10);
+        let t49 = t35 + t12;
+        let t50 = t7 * t48 - t8 * t49;
+        let t51 = t50 * t38;
+        let t84 = t37 * (k[16] * (t60 * t51));
+        let t85 = -t44;
+        let t86 = t37 * (k[16] * (t85 * t51));
+        let t87 = t37 * (k[16] * (t41 * t51));
+        let t82 = t50 * (k[0] * (t60 * t77 - t44 * t78 + t41 * t79));
+        let t81 = T::from_f64(1.0) / t80;
+        let t83 = t82 * t81;
+        let t88 = k[7] + t50 * (k[0] * (t60 * t84 + t85 * t86 + t41 * t87)) - t82 * t83;
+        let out_pd2 = t88;
         if !(out_pd2 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t49 = T::from_f64(-0.5) * (t30 - t11)
-            - T::from_f64(0.8660254037844386) * (t4 + t36);
-        let t50 = t31 + t17;
-        let t51 = t2 * t49 - t3 * t50;
-        let t52 = t51 * t34;
-        let t91 = -t38;
-        let t87 = t51 * (k[0] * (t57 * t73 + t41 * t74 - t38 * t75));
-        let t88 = t87 * t77;
-        let t89 = t51 * (k[0] * (t57 * t80 + t41 * t82 - t38 * t83)) - t78 * t88;
-        let t85 = T::from_f64(1.0) / t84;
-        let t90 = t85 * t89;
-        let t92 = k[7]
-            + t51
+        let t53 = T::from_f64(-0.5) * (t34 - t14)
+            - T::from_f64(0.8660254037844386) * (t4 + t40);
+        let t54 = t35 + t15;
+        let t55 = t2 * t53 - t3 * t54;
+        let t56 = t55 * t38;
+        let t95 = -t42;
+        let t91 = t55 * (k[0] * (t61 * t77 + t45 * t78 - t42 * t79));
+        let t92 = t91 * t81;
+        let t93 = t55 * (k[0] * (t61 * t84 + t45 * t86 - t42 * t87)) - t82 * t92;
+        let t89 = T::from_f64(1.0) / t88;
+        let t94 = t89 * t93;
+        let t96 = k[7]
+            + t55
                 * (k[0]
-                    * (t57 * (t33 * (k[16] * (t57 * t52)))
-                        + t41 * (t33 * (k[16] * (t41 * t52)))
-                        + t91 * (t33 * (k[16] * (t91 * t52))))) - t87 * t88 - t89 * t90;
-        let out_pd3 = t92;
+                    * (t61 * (t37 * (k[16] * (t61 * t56)))
+                        + t45 * (t37 * (k[16] * (t45 * t56)))
+                        + t95 * (t37 * (k[16] * (t95 * t56))))) - t91 * t92 - t93 * t94;
+        let out_pd3 = t96;
         if !(out_pd3 > self.tol[5]) {
             return Err(Error::Singular);
         }
-        let t43 = thd[0] * t35;
-        let t48 = thd[1] * t47;
-        let t53 = thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t39 * t43 + t37 * t48 - t38 * t53;
-        let t59 = t58 * t43 + t56 * t48 + t57 * t53;
-        let t60 = t54 * t54 + t55 * t55 + t59 * t59;
-        let t61 = thd[0]
-            * (T::from_f64(2.0) * (t1 * t59 + t0 * t55)
-                + thd[0] * (k[0] + t1 * t30 + t0 * t31));
-        let t62 = t60 + k[0] * t61;
-        let t63 = T::from_f64(0.8660254037844386) * t54;
-        let t64 = T::from_f64(0.5) * t55;
-        let t65 = thd[1]
-            * (T::from_f64(2.0) * (t6 * t59 + t5 * (t63 - t64))
-                + thd[1] * (k[0] + t6 * t44 + t5 * t45));
-        let t66 = t60 + k[0] * t65;
-        let t67 = thd[2]
-            * (T::from_f64(2.0) * (t3 * t59 - t2 * (t64 + t63))
-                + thd[2] * (k[0] + t3 * t49 + t2 * t50));
-        let t68 = t60 + k[0] * t67;
-        let t69 = k[16] * (t33 * (t39 * t62 + t37 * t66 - t38 * t68)) - h_ext[0];
-        let t70 = k[16] * (t33 * (t42 * t62 - t40 * t66 + t41 * t68)) - h_ext[1];
-        let t71 = k[17] + k[16] * (t33 * (t58 * t62 + t56 * t66 + t57 * t68)) - h_ext[2];
-        let t72 = tau[0]
+        let t47 = thd[0] * t39;
+        let t52 = thd[1] * t51;
+        let t57 = thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t43 * t47 + t41 * t52 - t42 * t57;
+        let t63 = t62 * t47 + t60 * t52 + t61 * t57;
+        let t64 = t58 * t58 + t59 * t59 + t63 * t63;
+        let t65 = thd[0]
+            * (T::from_f64(2.0) * (t1 * t63 + t0 * t59)
+                + thd[0] * (k[0] + t1 * t34 + t0 * t35));
+        let t66 = t64 + k[0] * t65;
+        let t67 = T::from_f64(0.8660254037844386) * t58;
+        let t68 = T::from_f64(0.5) * t59;
+        let t69 = thd[1]
+            * (T::from_f64(2.0) * (t8 * t63 + t7 * (t67 - t68))
+                + thd[1] * (k[0] + t8 * t48 + t7 * t49));
+        let t70 = t64 + k[0] * t69;
+        let t71 = thd[2]
+            * (T::from_f64(2.0) * (t3 * t63 - t2 * (t68 + t67))
+                + thd[2] * (k[0] + t3 * t53 + t2 * t54));
+        let t72 = t64 + k[0] * t71;
+        let t73 = k[16] * (t37 * (t43 * t66 + t41 * t70 - t42 * t72)) - h_ext[0];
+        let t74 = k[16] * (t37 * (t46 * t66 - t44 * t70 + t45 * t72)) - h_ext[1];
+        let t75 = k[17] + k[16] * (t37 * (t62 * t66 + t60 * t70 + t61 * t72)) - h_ext[2];
+        let t76 = tau[0]
             - (thd[0] * k[1] + k[4] * thd[0].sign()
-                + (t35 * (t39 * t69 + t42 * t70 + t58 * t71) - t1 * k[8]));
-        let t86 = tau[1]
+                + (t39 * (t43 * t73 + t46 * t74 + t62 * t75) - t1 * k[8]));
+        let t90 = tau[1]
             - (thd[1] * k[2] + k[5] * thd[1].sign()
-                + (t47 * (t37 * t69 - t40 * t70 + t56 * t71) - t6 * k[8])) - t72 * t79;
-        let t93 = T::from_f64(1.0) / t92
+                + (t51 * (t41 * t73 - t44 * t74 + t60 * t75) - t8 * k[8])) - t76 * t83;
+        let t97 = T::from_f64(1.0) / t96
             * (tau[2]
                 - (thd[2] * k[3] + k[6] * thd[2].sign()
-                    + (t52 * (t41 * t70 - t38 * t69 + t57 * t71) - t3 * k[8]))
-                - t72 * t88 - t90 * t86);
-        let t94 = t85 * t86 - t90 * t93;
-        let t95 = t72 * t77 - t79 * t94 - t88 * t93;
-        let out_acc1 = t95;
-        let out_acc2 = t94;
-        let out_acc3 = t93;
+                    + (t56 * (t45 * t74 - t42 * t73 + t61 * t75) - t3 * k[8]))
+                - t76 * t92 - t94 * t90);
+        let t98 = t89 * t90 - t94 * t97;
+        let t99 = t76 * t81 - t83 * t98 - t92 * t97;
+        let out_acc1 = t99;
+        let out_acc2 = t98;
+        let out_acc3 = t97;
         if !(out_acc1.is_finite() && out_acc2.is_finite() && out_acc3.is_finite()) {
             return Err(Error::InvalidInput);
         }
-        let t96 = t60 + k[0] * (t61 + t32 * t95);
-        let t97 = t60 + k[0] * (t65 + t46 * t94);
-        let t98 = t60 + k[0] * (t67 + t51 * t93);
+        let t100 = t64 + k[0] * (t65 + t36 * t99);
+        let t101 = t64 + k[0] * (t69 + t50 * t98);
+        let t102 = t64 + k[0] * (t71 + t55 * t97);
         Ok((
             [out_acc1, out_acc2, out_acc3],
             CartesianState {
-                x: [k[20] + t8 + t30, t36, k[23] * t0 - t31],
-                xd: [t55, t54, t59],
+                x: [k[20] + t5 + t34, t40, k[24] * t0 - t35],
+                xd: [t59, t58, t63],
                 xdd: [
-                    t33 * (t39 * t96 + t37 * t97 + t91 * t98),
-                    t33 * (t42 * t96 + t81 * t97 + t41 * t98),
-                    t33 * (t58 * t96 + t56 * t97 + t57 * t98),
+                    t37 * (t43 * t100 + t41 * t101 + t95 * t102),
+                    t37 * (t46 * t100 + t85 * t101 + t45 * t102),
+                    t37 * (t62 * t100 + t60 * t101 + t61 * t102),
                 ],
             },
         ))
@@ -2172,91 +2205,95 @@ impl<T: Real> Simplified<T> {
         }
         let k = &self.k;
         let [(t0, t1), (t2, t3)] = T::sin_cos_poly_pair(th[0], th[2]);
-        let (t5, t6) = th[1].sin_cos_poly();
+        let (t6, t7) = th[1].sin_cos_poly();
         let t4 = k[11] + t3 * k[13];
-        let t7 = t6 * k[15];
-        let t8 = k[21] - k[0] * t1;
-        let t9 = k[11] + t6 * k[13];
-        let t10 = t8 - t3 * k[15];
-        let t11 = t4 * (t7 - t8) - t9 * t10;
-        let t23 = t11 * t11;
-        let t16 = k[0] * (t0 - t2);
-        let t14 = k[0] * (t0 - t5);
-        let t19 = t9 * t16 + t4 * t14;
-        let t13 = t8 - t7;
-        let t20 = t14 * t10 - t13 * t16;
-        let t24 = t19 * t19 + t20 * t20 + t23;
-        let out_gram_z = t23 * t24;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t12 = T::from_f64(0.5) / t11;
-        let t15 = t13 * t13 + t9 * t9 + t14 * t14;
-        let t17 = t10 * t10 + t4 * t4 + t16 * t16;
-        let t18 = t12 * -(t4 * t15 + t9 * t17);
-        let t21 = t12 * (t13 * t17 - t10 * t15);
-        let t22 = t19 * t18 + t20 * t21;
-        let t25 = t22 * t22 - t24 * (t18 * t18 + t21 * t21 - k[18]);
-        let out_fk_disc = t25;
+        let t8 = t7 * k[15];
+        let t5 = k[21] - k[0] * t1;
+        let t10 = k[11] + t7 * k[13];
+        let t13 = t5 - t3 * k[15];
+        let t18 = t4 * (t8 - t5) - t10 * t13;
+        let t25 = t18 * t18;
+        let t14 = k[0] * (t0 - t2);
+        let t11 = k[0] * (t0 - t6);
+        let t21 = t10 * t14 + t4 * t11;
+        let t9 = t5 - t8;
+        let t22 = t11 * t13 - t9 * t14;
+        let t26 = t21 * t21 + t22 * t22 + t25;
+        let t12 = t9 * t9 + t10 * t10 + t11 * t11;
+        let t15 = t13 * t13 + t4 * t4 + t14 * t14;
+        let t16 = t4 * t12 + t10 * t15;
+        let t23 = t9 * t15 - t13 * t12;
+        let t17 = -t16;
+        let t27 = t22 * t17 - t21 * t23;
+        let t28 = t25 * (t26 * k[22] - (t16 * t16 + t23 * t23)) - t27 * t27;
+        let out_fk_disc = t28;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t26 = t11.sign() * t25.sqrt();
-        let out_det_phi_x = -t26;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t19 = T::from_f64(0.5) / t18;
+        let t29 = t28.sqrt();
+        let t30 = t19 * t29;
+        let out_det_phi_x = -t30;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
-        let t28 = t19 * t27;
-        let t29 = t18 - t28;
-        let t30 = t11 * t27;
-        let t31 = t0 * t29 - t1 * t30;
-        let t32 = t21 - t20 * t27;
-        let t33 = t4 * (t28 - t18) - t10 * t32;
-        let t34 = t13 * t32 - t9 * t29;
-        let t35 = t11 - t33 - t34;
-        let t36 = t26 * (T::from_f64(1.0) / t25);
-        let t37 = k[0] * t36;
-        let t38 = t31 * t37;
-        let t39 = t36 * (k[16] * (t35 * t38));
-        let t40 = t10 * t30 + t16 * t29;
-        let t41 = t14 * t29 + t13 * t30;
-        let t42 = t20 + t40 - t41;
-        let t43 = t36 * (k[16] * (t42 * t38));
-        let t44 = t16 * t32 - t4 * t30;
-        let t45 = t9 * t30 + t14 * t32;
-        let t46 = t19 - t44 + t45;
-        let t47 = t36 * (k[16] * (t46 * t38));
-        let t48 = t5
-            * (T::from_f64(0.8660254037844386) * (t32 - t9)
-                - T::from_f64(0.5) * (t29 - t13)) - t6 * (t30 + t14);
-        let t49 = t48 * (k[0] * (t33 * t39 - t40 * t43 + t44 * t47));
-        let t50 = t2
-            * (T::from_f64(-0.5) * (t29 - t10)
-                - T::from_f64(0.8660254037844386) * (t4 + t32)) - t3 * (t30 + t16);
-        let t51 = t50 * (k[0] * (t34 * t39 + t41 * t43 - t45 * t47));
-        let t52 = t48 * t37;
-        let t53 = t36 * (k[16] * (t33 * t52));
-        let t54 = -t40;
-        let t55 = t36 * (k[16] * (t54 * t52));
-        let t56 = t36 * (k[16] * (t44 * t52));
-        let t57 = t50 * (k[0] * (t34 * t53 + t41 * t55 - t45 * t56));
-        let t58 = t50 * t37;
-        let t59 = -t45;
-        let out_a11 = k[7] + t31 * (k[0] * (t35 * t39 + t42 * t43 + t46 * t47));
-        let out_a12 = t49;
-        let out_a13 = t51;
-        let out_a21 = t49;
-        let out_a22 = k[7] + t48 * (k[0] * (t33 * t53 + t54 * t55 + t44 * t56));
-        let out_a23 = t57;
-        let out_a31 = t51;
-        let out_a32 = t57;
+        let t20 = t17 * t19;
+        let t24 = t23 * t19;
+        let t31 = (t21 * t20 + t22 * t24 + t30) * (T::from_f64(1.0) / t26);
+        let t32 = t21 * t31;
+        let t33 = t20 - t32;
+        let t34 = t18 * t31;
+        let t35 = t0 * t33 - t1 * t34;
+        let t36 = t24 - t22 * t31;
+        let t37 = t4 * (t32 - t20) - t13 * t36;
+        let t38 = t9 * t36 - t10 * t33;
+        let t39 = t18 - t37 - t38;
+        let t40 = t29 * (T::from_f64(1.0) / t28) * (t18 + t18);
+        let t41 = k[0] * t40;
+        let t42 = t35 * t41;
+        let t43 = t40 * (k[16] * (t39 * t42));
+        let t44 = t13 * t34 + t14 * t33;
+        let t45 = t11 * t33 + t9 * t34;
+        let t46 = t22 + t44 - t45;
+        let t47 = t40 * (k[16] * (t46 * t42));
+        let t48 = t14 * t36 - t4 * t34;
+        let t49 = t10 * t34 + t11 * t36;
+        let t50 = t21 - t48 + t49;
+        let t51 = t40 * (k[16] * (t50 * t42));
+        let t52 = t6
+            * (T::from_f64(0.8660254037844386) * (t36 - t10)
+                - T::from_f64(0.5) * (t33 - t9)) - t7 * (t34 + t11);
+        let t53 = t52 * (k[0] * (t37 * t43 - t44 * t47 + t48 * t51));
+        let t54 = t2
+            * (T::from_f64(-0.5) * (t33 - t13)
+                - T::from_f64(0.8660254037844386) * (t4 + t36)) - t3 * (t34 + t14);
+        let t55 = t54 * (k[0] * (t38 * t43 + t45 * t47 - t49 * t51));
+        let t56 = t52 * t41;
+        let t57 = t40 * (k[16] * (t37 * t56));
+        let t58 = -t44;
+        let t59 = t40 * (k[16] * (t58 * t56));
+        let t60 = t40 * (k[16] * (t48 * t56));
+        let t61 = t54 * (k[0] * (t38 * t57 + t45 * t59 - t49 * t60));
+        let t62 = t54 * t41;
+        let t63 = -t49;
+        let out_a11 = k[7] + t35 * (k[0] * (t39 * t43 + t46 * t47 + t50 * t51));
+        let out_a12 = t53;
+        let out_a13 = t55;
+        let out_a21 = t53;
+        let out_a22 = k[7] + t52 * (k[0] * (t37 * t57 + t58 * t59 + t48 * t60));
+        let out_a23 = t61;
+        let out_a31 = t55;
+        let out_a32 = t61;
         let out_a33 = k[7]
-            + t50
+            + t54
                 * (k[0]
-                    * (t34 * (t36 * (k[16] * (t34 * t58)))
-                        + t41 * (t36 * (k[16] * (t41 * t58)))
-                        + t59 * (t36 * (k[16] * (t59 * t58)))));
+                    * (t38 * (t40 * (k[16] * (t38 * t62)))
+                        + t45 * (t40 * (k[16] * (t45 * t62)))
+                        + t63 * (t40 * (k[16] * (t63 * t62)))));
         if !(out_a11.is_finite() && out_a12.is_finite() && out_a13.is_finite()
             && out_a21.is_finite() && out_a22.is_finite() && out_a23.is_finite()
             && out_a31.is_finite() && out_a32.is_finite() && out_a33.is_finite())
@@ -2299,62 +2336,66 @@ impl<T: Real> Simplified<T> {
         let t14 = k[11] + t3 * k[13];
         let t8 = t5 - t7 * k[15];
         let t15 = t13 * (t9 - t5) - t14 * t8;
-        let t23 = t15 * t15;
+        let t25 = t15 * t15;
         let t11 = k[0] * (t0 - t6);
         let t4 = k[0] * (t0 - t2);
         let t16 = t14 * t11 + t13 * t4;
         let t10 = t5 - t9;
         let t12 = t4 * t8 - t10 * t11;
-        let t24 = t16 * t16 + t12 * t12 + t23;
-        let out_gram_z = t23 * t24;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t17 = T::from_f64(0.5) / t15;
-        let t18 = t10 * t10 + t14 * t14 + t4 * t4;
-        let t19 = t8 * t8 + t13 * t13 + t11 * t11;
-        let t20 = t17 * -(t13 * t18 + t14 * t19);
-        let t21 = t17 * (t10 * t19 - t8 * t18);
-        let t22 = t16 * t20 + t12 * t21;
-        let t25 = t22 * t22 - t24 * (t20 * t20 + t21 * t21 - k[18]);
-        let out_fk_disc = t25;
+        let t26 = t16 * t16 + t12 * t12 + t25;
+        let t17 = t10 * t10 + t14 * t14 + t4 * t4;
+        let t18 = t8 * t8 + t13 * t13 + t11 * t11;
+        let t19 = t13 * t17 + t14 * t18;
+        let t23 = t10 * t18 - t8 * t17;
+        let t20 = -t19;
+        let t27 = t12 * t20 - t16 * t23;
+        let t28 = t25 * (t26 * k[22] - (t19 * t19 + t23 * t23)) - t27 * t27;
+        let out_fk_disc = t28;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t26 = t15.sign() * t25.sqrt();
-        let out_det_phi_x = -t26;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t21 = T::from_f64(0.5) / t15;
+        let t29 = t28.sqrt();
+        let t30 = t21 * t29;
+        let out_det_phi_x = -t30;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
-        let t28 = t15 * t27;
-        let t29 = t16 * t27;
-        let t30 = t20 - t29;
-        let t31 = t8 * t28 + t11 * t30;
-        let t32 = t4 * t30 + t10 * t28;
-        let t33 = k[0] * (t26 * (T::from_f64(1.0) / t25));
-        let t34 = thd[0] * ((t0 * t30 - t1 * t28) * t33);
-        let t35 = t21 - t12 * t27;
-        let t36 = thd[1]
+        let t22 = t20 * t21;
+        let t24 = t23 * t21;
+        let t31 = (t16 * t22 + t12 * t24 + t30) * (T::from_f64(1.0) / t26);
+        let t32 = t15 * t31;
+        let t33 = t16 * t31;
+        let t34 = t22 - t33;
+        let t35 = t8 * t32 + t11 * t34;
+        let t36 = t4 * t34 + t10 * t32;
+        let t37 = k[0] * (t29 * (T::from_f64(1.0) / t28) * (t15 + t15));
+        let t38 = thd[0] * ((t0 * t34 - t1 * t32) * t37);
+        let t39 = t24 - t12 * t31;
+        let t40 = thd[1]
             * ((t2
-                * (T::from_f64(0.8660254037844386) * (t35 - t14)
-                    - T::from_f64(0.5) * (t30 - t10)) - t3 * (t28 + t4)) * t33);
-        let t37 = thd[2]
+                * (T::from_f64(0.8660254037844386) * (t39 - t14)
+                    - T::from_f64(0.5) * (t34 - t10)) - t3 * (t32 + t4)) * t37);
+        let t41 = thd[2]
             * ((t6
-                * (T::from_f64(-0.5) * (t30 - t8)
-                    - T::from_f64(0.8660254037844386) * (t13 + t35)) - t7 * (t28 + t11))
-                * t33);
-        let t38 = (t12 + t31 - t32) * t34 - t31 * t36 + t32 * t37;
-        let t39 = t11 * t35 - t13 * t28;
-        let t40 = t14 * t28 + t4 * t35;
-        let t41 = (t16 - t39 + t40) * t34 + t39 * t36 - t40 * t37;
-        let t42 = t13 * (t29 - t20) - t8 * t35;
-        let t43 = t10 * t35 - t14 * t30;
-        let t44 = (t15 - t42 - t43) * t34 + t42 * t36 + t43 * t37;
-        let out_kinetic = (thd[0] * thd[0] + thd[1] * thd[1] + thd[2] * thd[2]) * k[32]
-            + k[33] * (t38 * t38 + t41 * t41 + t44 * t44);
-        let out_potential = k[31]
-            * (k[16] * (k[23] * t0 - t28) - (t0 + t2 + t6) * k[34]);
+                * (T::from_f64(-0.5) * (t34 - t8)
+                    - T::from_f64(0.8660254037844386) * (t13 + t39)) - t7 * (t32 + t11))
+                * t37);
+        let t42 = (t12 + t35 - t36) * t38 - t35 * t40 + t36 * t41;
+        let t43 = t11 * t39 - t13 * t32;
+        let t44 = t14 * t32 + t4 * t39;
+        let t45 = (t16 - t43 + t44) * t38 + t43 * t40 - t44 * t41;
+        let t46 = t13 * (t33 - t22) - t8 * t39;
+        let t47 = t10 * t39 - t14 * t34;
+        let t48 = (t15 - t46 - t47) * t38 + t46 * t40 + t47 * t41;
+        let out_kinetic = (thd[0] * thd[0] + thd[1] * thd[1] + thd[2] * thd[2]) * k[33]
+            + k[34] * (t42 * t42 + t45 * t45 + t48 * t48);
+        let out_potential = k[32]
+            * (k[16] * (k[24] * t0 - t32) - (t0 + t2 + t6) * k[35]);
         if !(out_kinetic.is_finite() && out_potential.is_finite()) {
             return Err(Error::InvalidInput);
         }
@@ -2386,114 +2427,118 @@ impl<T: Real> Simplified<T> {
         let t9 = k[11] + t4 * k[13];
         let t10 = t8 - t1 * k[15];
         let t11 = t2 * (t5 - t8) - t9 * t10;
-        let t23 = t11 * t11;
+        let t25 = t11 * t11;
         let t12 = k[0] * (t6 - t0);
         let t13 = k[0] * (t6 - t3);
         let t14 = t9 * t12 + t2 * t13;
-        let t16 = t8 - t5;
-        let t20 = t13 * t10 - t16 * t12;
-        let t24 = t14 * t14 + t20 * t20 + t23;
-        let out_gram_z = t23 * t24;
-        if !(out_gram_z.abs() > self.tol[2]) {
-            return Err(Error::Singular);
-        }
-        let t15 = T::from_f64(0.5) / t11;
-        let t17 = t16 * t16 + t9 * t9 + t13 * t13;
-        let t18 = t10 * t10 + t2 * t2 + t12 * t12;
-        let t19 = t15 * -(t2 * t17 + t9 * t18);
-        let t21 = t15 * (t16 * t18 - t10 * t17);
-        let t22 = t14 * t19 + t20 * t21;
-        let t25 = t22 * t22 - t24 * (t19 * t19 + t21 * t21 - k[18]);
-        let out_fk_disc = t25;
+        let t15 = t8 - t5;
+        let t22 = t13 * t10 - t15 * t12;
+        let t26 = t14 * t14 + t22 * t22 + t25;
+        let t16 = t15 * t15 + t9 * t9 + t13 * t13;
+        let t17 = t10 * t10 + t2 * t2 + t12 * t12;
+        let t18 = t2 * t16 + t9 * t17;
+        let t23 = t15 * t17 - t10 * t16;
+        let t19 = -t18;
+        let t27 = t22 * t19 - t14 * t23;
+        let t28 = t25 * (t26 * k[22] - (t18 * t18 + t23 * t23)) - t27 * t27;
+        let out_fk_disc = t28;
         if !(out_fk_disc >= T::zero()) {
             return Err(Error::Unreachable { arm: None });
         }
-        let t26 = t11.sign() * t25.sqrt();
-        let out_det_phi_x = -t26;
+        let out_gram_z = t25 * t26;
+        if !(out_gram_z.abs() > self.tol[2]) {
+            return Err(Error::Singular);
+        }
+        let t20 = T::from_f64(0.5) / t11;
+        let t29 = t28.sqrt();
+        let t30 = t20 * t29;
+        let out_det_phi_x = -t30;
         if !(out_det_phi_x.abs() > self.tol[1]) {
             return Err(Error::Singular);
         }
-        let t27 = (t22 + t26) * (T::from_f64(1.0) / t24);
-        let t28 = t14 * t27;
-        let t29 = t21 - t20 * t27;
-        let t30 = t2 * (t28 - t19) - t10 * t29;
-        let t31 = t19 - t28;
-        let t32 = t16 * t29 - t9 * t31;
-        let t33 = t11 - t30 - t32;
-        let t34 = t11 * t27;
-        let t35 = t6 * t31 - t7 * t34;
-        let t36 = t26 * (T::from_f64(1.0) / t25);
-        let t37 = k[0] * t36;
-        let t38 = t35 * t37;
-        let t39 = t33 * t38;
-        let t40 = t10 * t34 + t12 * t31;
-        let t41 = t13 * t31 + t16 * t34;
-        let t42 = t20 + t40 - t41;
-        let t43 = s.thd[0] * t38;
-        let t44 = T::from_f64(0.8660254037844386) * (t29 - t9)
-            - T::from_f64(0.5) * (t31 - t16);
-        let t45 = t34 + t13;
-        let t46 = t3 * t44 - t4 * t45;
-        let t47 = t46 * t37;
-        let t48 = s.thd[1] * t47;
-        let t49 = T::from_f64(-0.5) * (t31 - t10)
-            - T::from_f64(0.8660254037844386) * (t2 + t29);
-        let t50 = t34 + t12;
-        let t51 = t0 * t49 - t1 * t50;
-        let t52 = t51 * t37;
-        let t53 = s.thd[2] * t52;
-        let t54 = t42 * t43 - t40 * t48 + t41 * t53;
-        let t55 = t12 * t29 - t2 * t34;
-        let t56 = t9 * t34 + t13 * t29;
-        let t57 = t14 - t55 + t56;
-        let t58 = t57 * t43 + t55 * t48 - t56 * t53;
-        let t59 = t33 * t43 + t30 * t48 + t32 * t53;
-        let t60 = t54 * t54 + t58 * t58 + t59 * t59;
-        let t61 = t60
+        let t21 = t19 * t20;
+        let t24 = t23 * t20;
+        let t31 = (t14 * t21 + t22 * t24 + t30) * (T::from_f64(1.0) / t26);
+        let t32 = t14 * t31;
+        let t33 = t24 - t22 * t31;
+        let t34 = t2 * (t32 - t21) - t10 * t33;
+        let t35 = t21 - t32;
+        let t36 = t15 * t33 - t9 * t35;
+        let t37 = t11 - t34 - t36;
+        let t38 = t11 * t31;
+        let t39 = t6 * t35 - t7 * t38;
+        let t40 = t29 * (T::from_f64(1.0) / t28) * (t11 + t11);
+        let t41 = k[0] * t40;
+        let t42 = t39 * t41;
+        let t43 = t37 * t42;
+        let t44 = t10 * t38 + t12 * t35;
+        let t45 = t13 * t35 + t15 * t38;
+        let t46 = t22 + t44 - t45;
+        let t47 = s.thd[0] * t42;
+        let t48 = T::from_f64(0.8660254037844386) * (t33 - t9)
+            - T::from_f64(0.5) * (t35 - t15);
+        let t49 = t38 + t13;
+        let t50 = t3 * t48 - t4 * t49;
+        let t51 = t50 * t41;
+        let t52 = s.thd[1] * t51;
+        let t53 = T::from_f64(-0.5) * (t35 - t10)
+            - T::from_f64(0.8660254037844386) * (t2 + t33);
+        let t54 = t38 + t12;
+        let t55 = t0 * t53 - t1 * t54;
+        let t56 = t55 * t41;
+        let t57 = s.thd[2] * t56;
+        let t58 = t46 * t47 - t44 * t52 + t45 * t57;
+        let t59 = t12 * t33 - t2 * t38;
+        let t60 = t9 * t38 + t13 * t33;
+        let t61 = t14 - t59 + t60;
+        let t62 = t61 * t47 + t59 * t52 - t60 * t57;
+        let t63 = t37 * t47 + t34 * t52 + t36 * t57;
+        let t64 = t58 * t58 + t62 * t62 + t63 * t63;
+        let t65 = t64
             + k[0]
                 * (s.thd[0]
-                    * (T::from_f64(2.0) * (t7 * t59 + t6 * t58)
-                        + s.thd[0] * (k[0] + t7 * t31 + t6 * t34)) + s.thdd[0] * t35);
-        let t62 = T::from_f64(0.8660254037844386) * t54;
-        let t63 = T::from_f64(0.5) * t58;
-        let t64 = t60
+                    * (T::from_f64(2.0) * (t7 * t63 + t6 * t62)
+                        + s.thd[0] * (k[0] + t7 * t35 + t6 * t38)) + s.thdd[0] * t39);
+        let t66 = T::from_f64(0.8660254037844386) * t58;
+        let t67 = T::from_f64(0.5) * t62;
+        let t68 = t64
             + k[0]
                 * (s.thd[1]
-                    * (T::from_f64(2.0) * (t4 * t59 + t3 * (t62 - t63))
-                        + s.thd[1] * (k[0] + t4 * t44 + t3 * t45)) + s.thdd[1] * t46);
-        let t65 = t60
+                    * (T::from_f64(2.0) * (t4 * t63 + t3 * (t66 - t67))
+                        + s.thd[1] * (k[0] + t4 * t48 + t3 * t49)) + s.thdd[1] * t50);
+        let t69 = t64
             + k[0]
                 * (s.thd[2]
-                    * (T::from_f64(2.0) * (t1 * t59 - t0 * (t63 + t62))
-                        + s.thd[2] * (k[0] + t1 * t49 + t0 * t50)) + s.thdd[2] * t51);
-        let t66 = t36 * (t33 * t61 + t30 * t64 + t32 * t65);
-        let t67 = t36 * (t42 * t61 - t40 * t64 + t41 * t65);
-        let t68 = t36 * (t57 * t61 + t55 * t64 - t56 * t65);
-        let t69 = k[31] * t39
+                    * (T::from_f64(2.0) * (t1 * t63 - t0 * (t67 + t66))
+                        + s.thd[2] * (k[0] + t1 * t53 + t0 * t54)) + s.thdd[2] * t55);
+        let t70 = t40 * (t37 * t65 + t34 * t68 + t36 * t69);
+        let t71 = t40 * (t46 * t65 - t44 * t68 + t45 * t69);
+        let t72 = t40 * (t61 * t65 + t59 * t68 - t60 * t69);
+        let t73 = k[32] * t43
             + T::from_f64(0.5)
                 * (T::from_f64(2.0)
-                    * (t66 * t39 + t67 * (t42 * t38) + t68 * (t57 * t38)));
-        let t70 = t7 * k[36];
-        let t71 = t30 * t47;
-        let t72 = k[31] * t71
+                    * (t70 * t43 + t71 * (t46 * t42) + t72 * (t61 * t42)));
+        let t74 = t7 * k[37];
+        let t75 = t34 * t51;
+        let t76 = k[32] * t75
             + T::from_f64(0.5)
                 * (T::from_f64(2.0)
-                    * (t66 * t71 + t67 * (-t40 * t47) + t68 * (t55 * t47)));
-        let t73 = t4 * k[36];
-        let t74 = t32 * t52;
-        let t75 = k[31] * t74
+                    * (t70 * t75 + t71 * (-t44 * t51) + t72 * (t59 * t51)));
+        let t77 = t4 * k[37];
+        let t78 = t36 * t56;
+        let t79 = k[32] * t78
             + T::from_f64(0.5)
                 * (T::from_f64(2.0)
-                    * (t66 * t74 + t67 * (t41 * t52) + -(t68 * (t56 * t52))));
-        let t76 = t1 * k[36];
-        let out_y1_1 = t69;
-        let out_y1_2 = t69;
-        let out_y1_3 = s.thdd[0] * k[35] - t70;
+                    * (t70 * t78 + t71 * (t45 * t56) + -(t72 * (t60 * t56))));
+        let t80 = t1 * k[37];
+        let out_y1_1 = t73;
+        let out_y1_2 = t73;
+        let out_y1_3 = s.thdd[0] * k[36] - t74;
         let out_y1_4 = T::from_f64(0.0);
         let out_y1_5 = T::from_f64(0.0);
         let out_y1_6 = T::from_f64(0.0);
         let out_y1_7 = T::from_f64(0.0);
-        let out_y1_8 = s.thdd[0] * k[37] - t70 + T::from_f64(1.5) * t69;
+        let out_y1_8 = s.thdd[0] * k[38] - t74 + T::from_f64(1.5) * t73;
         let out_y1_9 = T::from_f64(0.0);
         let out_y1_10 = T::from_f64(0.0);
         let out_y1_11 = T::from_f64(0.0);
@@ -2503,14 +2548,14 @@ impl<T: Real> Simplified<T> {
         let out_y1_15 = s.thd[0].sign();
         let out_y1_16 = T::from_f64(0.0);
         let out_y1_17 = T::from_f64(0.0);
-        let out_y2_1 = t72;
-        let out_y2_2 = t72;
-        let out_y2_3 = s.thdd[1] * k[35] - t73;
+        let out_y2_1 = t76;
+        let out_y2_2 = t76;
+        let out_y2_3 = s.thdd[1] * k[36] - t77;
         let out_y2_4 = T::from_f64(0.0);
         let out_y2_5 = T::from_f64(0.0);
         let out_y2_6 = T::from_f64(0.0);
         let out_y2_7 = T::from_f64(0.0);
-        let out_y2_8 = s.thdd[1] * k[37] - t73 + T::from_f64(1.5) * t72;
+        let out_y2_8 = s.thdd[1] * k[38] - t77 + T::from_f64(1.5) * t76;
         let out_y2_9 = T::from_f64(0.0);
         let out_y2_10 = T::from_f64(0.0);
         let out_y2_11 = T::from_f64(0.0);
@@ -2520,14 +2565,14 @@ impl<T: Real> Simplified<T> {
         let out_y2_15 = T::from_f64(0.0);
         let out_y2_16 = s.thd[1].sign();
         let out_y2_17 = T::from_f64(0.0);
-        let out_y3_1 = t75;
-        let out_y3_2 = t75;
-        let out_y3_3 = s.thdd[2] * k[35] - t76;
+        let out_y3_1 = t79;
+        let out_y3_2 = t79;
+        let out_y3_3 = s.thdd[2] * k[36] - t80;
         let out_y3_4 = T::from_f64(0.0);
         let out_y3_5 = T::from_f64(0.0);
         let out_y3_6 = T::from_f64(0.0);
         let out_y3_7 = T::from_f64(0.0);
-        let out_y3_8 = s.thdd[2] * k[37] - t76 + T::from_f64(1.5) * t75;
+        let out_y3_8 = s.thdd[2] * k[38] - t80 + T::from_f64(1.5) * t79;
         let out_y3_9 = T::from_f64(0.0);
         let out_y3_10 = T::from_f64(0.0);
         let out_y3_11 = T::from_f64(0.0);
@@ -2679,32 +2724,32 @@ impl<T: Real> Simplified<T> {
         let t22 = s.xdd[2] * T::from_f64(2.0);
         let t23 = t17 * t20;
         let t24 = T::from_f64(0.5) * (-(t0 * (t9 * t20)) - t21 * (t15 * t20) - t22 * t23)
-            - k[31] * t23;
-        let t25 = t11 * k[36];
-        let t26 = k[38] + s.x[0] * k[15];
+            - k[32] * t23;
+        let t25 = t11 * k[37];
+        let t26 = k[39] + s.x[0] * k[15];
         let t27 = s.x[1] * k[13];
         let t28 = t19 * (t1 * (t26 - t27) - k[0] * (s.x[2] * t2));
         let t29 = (s.x[1] * t13 - t12 * t8) * t28;
-        let t30 = k[31] * t29
+        let t30 = k[32] * t29
             + T::from_f64(0.5)
                 * (t0 * ((t16 * t8 - s.x[1] * t6) * t28)
                     + t21 * ((t12 * t6 - t16 * t13) * t28) + t22 * t29);
-        let t31 = t2 * k[36];
+        let t31 = t2 * k[37];
         let t32 = t19 * (t4 * (t27 + t26) - k[0] * (s.x[2] * t5));
         let t33 = (t12 * t3 - s.x[1] * t14) * t32;
-        let t34 = k[31] * t33
+        let t34 = k[32] * t33
             + T::from_f64(0.5)
                 * (t0 * ((s.x[1] * t7 - t16 * t3) * t32)
                     + t21 * ((t16 * t14 - t12 * t7) * t32) + t22 * t33);
-        let t35 = t5 * k[36];
+        let t35 = t5 * k[37];
         let out_y1_1 = t24;
         let out_y1_2 = t24;
-        let out_y1_3 = s.thdd[0] * k[35] - t25;
+        let out_y1_3 = s.thdd[0] * k[36] - t25;
         let out_y1_4 = T::from_f64(0.0);
         let out_y1_5 = T::from_f64(0.0);
         let out_y1_6 = T::from_f64(0.0);
         let out_y1_7 = T::from_f64(0.0);
-        let out_y1_8 = s.thdd[0] * k[37] - t25 + T::from_f64(1.5) * t24;
+        let out_y1_8 = s.thdd[0] * k[38] - t25 + T::from_f64(1.5) * t24;
         let out_y1_9 = T::from_f64(0.0);
         let out_y1_10 = T::from_f64(0.0);
         let out_y1_11 = T::from_f64(0.0);
@@ -2716,12 +2761,12 @@ impl<T: Real> Simplified<T> {
         let out_y1_17 = T::from_f64(0.0);
         let out_y2_1 = t30;
         let out_y2_2 = t30;
-        let out_y2_3 = s.thdd[1] * k[35] - t31;
+        let out_y2_3 = s.thdd[1] * k[36] - t31;
         let out_y2_4 = T::from_f64(0.0);
         let out_y2_5 = T::from_f64(0.0);
         let out_y2_6 = T::from_f64(0.0);
         let out_y2_7 = T::from_f64(0.0);
-        let out_y2_8 = s.thdd[1] * k[37] - t31 + T::from_f64(1.5) * t30;
+        let out_y2_8 = s.thdd[1] * k[38] - t31 + T::from_f64(1.5) * t30;
         let out_y2_9 = T::from_f64(0.0);
         let out_y2_10 = T::from_f64(0.0);
         let out_y2_11 = T::from_f64(0.0);
@@ -2733,12 +2778,12 @@ impl<T: Real> Simplified<T> {
         let out_y2_17 = T::from_f64(0.0);
         let out_y3_1 = t34;
         let out_y3_2 = t34;
-        let out_y3_3 = s.thdd[2] * k[35] - t35;
+        let out_y3_3 = s.thdd[2] * k[36] - t35;
         let out_y3_4 = T::from_f64(0.0);
         let out_y3_5 = T::from_f64(0.0);
         let out_y3_6 = T::from_f64(0.0);
         let out_y3_7 = T::from_f64(0.0);
-        let out_y3_8 = s.thdd[2] * k[37] - t35 + T::from_f64(1.5) * t34;
+        let out_y3_8 = s.thdd[2] * k[38] - t35 + T::from_f64(1.5) * t34;
         let out_y3_9 = T::from_f64(0.0);
         let out_y3_10 = T::from_f64(0.0);
         let out_y3_11 = T::from_f64(0.0);
