@@ -22,6 +22,7 @@ use crate::columns::Columns;
 use crate::error_stats::ErrorStats;
 use crate::simulation::Dynamics;
 use crate::trajectory_csv::required_columns;
+use delta_codegen::emit::checks::INPUT_BOUND;
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
 use delta_runtime::regressor::{standard_values, COLUMNS, STANDARD};
 use delta_runtime::{CartesianState, JointState, MixedState, Params};
@@ -40,6 +41,8 @@ struct Sample {
     state: MixedState<f64>,
     measured: [f64; 3],
     force: Option<[f64; 3]>,
+    /// The line of the log it was read from, for the messages.
+    line: usize,
 }
 
 /// What the fit found.
@@ -139,6 +142,23 @@ fn read_log(args: &IdentifyArgs, p: &Params) -> Result<Vec<Sample>, String> {
             [a, b, c] => Some(cols.numbers(row, &[*a, *b, *c])?.ok_or(format!("{file}: line {line}: empty force"))?),
             _ => None,
         };
+        // The state goes through the model's own input checks; the torques
+        // and forces only into the fit, where one value of 1e300 would turn
+        // the normal matrix into infinities and the error into a
+        // misleading "singular".
+        let bounded = |names: [String; 3], v: &[f64; 3], unit: &str| -> Result<(), String> {
+            match v.iter().position(|x| !(x.abs() <= INPUT_BOUND)) {
+                Some(i) => Err(format!(
+                    "{file}: line {line}: {} is {:e}, beyond {INPUT_BOUND:e} {unit} (the bound of every input)",
+                    names[i], v[i]
+                )),
+                None => Ok(()),
+            }
+        };
+        bounded([1, 2, 3].map(|i| format!("{}{i}", args.actual)), &measured, "N m")?;
+        if let Some(h) = &force {
+            bounded(["hx", "hy", "hz"].map(String::from), h, "N")?;
+        }
         let t = |k: usize| [values[k], values[k + 1], values[k + 2]];
         let state = match args.input_form {
             InputForm::Mixed => MixedState { x: t(0), xd: t(3), xdd: t(6), th: t(9), thd: t(12), thdd: t(15) },
@@ -147,7 +167,7 @@ fn read_log(args: &IdentifyArgs, p: &Params) -> Result<Vec<Sample>, String> {
             InputForm::Cartesian => cartesian_to_mixed(p, &CartesianState { x: t(0), xd: t(3), xdd: t(6) })
                 .map_err(|e| format!("{file}: line {line}: {e}"))?,
         };
-        samples.push(Sample { state, measured, force });
+        samples.push(Sample { state, measured, force, line });
     }
     // A motor that carries its arm needs torque somewhere along a log: a
     // column of zeros is a sensor or a column mix-up, which the fit would
@@ -207,7 +227,7 @@ fn fit(
     let mut a = DMatrix::<f64>::zeros(3 * n, b);
     let mut rhs = DVector::<f64>::zeros(3 * n);
     for (r, s) in samples.iter().enumerate() {
-        let y = model.regressor_mixed(&s.state).map_err(|e| format!("{file}: row {}: {e}", r + 1))?;
+        let y = model.regressor_mixed(&s.state).map_err(|e| format!("{file}: line {}: {e}", s.line))?;
         let yb = base.reduce(&y);
         let mut fixed = delta_runtime::regressor::predict(&y, &phi_fixed);
         if let Some(h) = s.force {

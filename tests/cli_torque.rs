@@ -37,19 +37,7 @@ fn torque(model: &str, form: &str, input: &Path, output: &Path) -> Output {
 }
 
 fn torque_with(implementation: &str, model: &str, form: &str, input: &Path, output: &Path) -> Output {
-    delta(&[
-        "torque",
-        "--model",
-        model,
-        "--impl",
-        implementation,
-        "--input-form",
-        form,
-        "--input",
-        input.to_str().unwrap(),
-        "--output",
-        output.to_str().unwrap(),
-    ])
+    common::cli::torque(implementation, model, form, input, output)
 }
 
 #[test]

@@ -8,8 +8,9 @@ use core::fmt;
 pub enum Error {
     /// The parameter set violates a condition of MODEL.md section 2.
     Params(ParamError),
-    /// An input value is NaN, infinite or beyond the input bound (1e9 in SI
-    /// units, generated code), or the result overflowed.
+    /// An input value is NaN, infinite or beyond
+    /// [`crate::state::INPUT_BOUND`] (1e9 in SI units, in the generated code
+    /// and the hand-derived runtime alike), or the result overflowed.
     InvalidInput,
     /// A mixed-form state whose position and joint angles do not satisfy the
     /// constraint of this arm (`|x - j'_i| != l2` beyond rounding).

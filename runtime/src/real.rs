@@ -102,3 +102,11 @@ pub trait Real:
 pub fn all_finite<T: Real>(v: &[T]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
+
+/// Whether every entry of `v` is a number of magnitude at most
+/// [`crate::state::INPUT_BOUND`] (a NaN fails the comparison).
+#[inline]
+pub fn all_bounded<T: Real>(v: &[T]) -> bool {
+    let bound = T::from_f64(crate::state::INPUT_BOUND);
+    v.iter().all(|x| x.abs() <= bound)
+}

@@ -1,6 +1,17 @@
 //! The three forms in which a controller hands a state to a model (MODEL.md section 6).
 
-use crate::real::{all_finite, Real};
+use crate::real::{all_bounded, all_finite, Real};
+
+/// The largest magnitude an input may have, in SI units (m, rad, s, N,
+/// N m): beyond it, as for NaN and the infinities, every entry point of the
+/// generated code and of the hand-derived runtime returns
+/// [`crate::Error::InvalidInput`] before any arithmetic. A billion metres,
+/// radians per second or newton metres is far beyond any delta robot (the
+/// rates near a singular pose stay well below it), and keeps the products
+/// the dynamics form from inputs (at most the fourth power of a position,
+/// the square of a rate over a guarded pivot) from overflow in `float` as
+/// in `double`; the two implementations then refuse the same rows.
+pub const INPUT_BOUND: f64 = 1.0e9;
 
 /// The paper's form: platform position, velocity, acceleration, and the joint
 /// angles, rates and accelerations, all consistent with the constraints.
@@ -47,6 +58,10 @@ impl<T: Real> MixedState<T> {
     pub fn is_finite(&self) -> bool {
         [self.x, self.xd, self.xdd, self.th, self.thd, self.thdd].iter().all(|v| all_finite(v))
     }
+    /// Whether every value is a number of magnitude at most [`INPUT_BOUND`].
+    pub fn is_bounded(&self) -> bool {
+        [self.x, self.xd, self.xdd, self.th, self.thd, self.thdd].iter().all(|v| all_bounded(v))
+    }
     /// The joint part.
     pub fn joint(&self) -> JointState<T> {
         JointState { th: self.th, thd: self.thd, thdd: self.thdd }
@@ -62,11 +77,19 @@ impl<T: Real> JointState<T> {
     pub fn is_finite(&self) -> bool {
         [self.th, self.thd, self.thdd].iter().all(|v| all_finite(v))
     }
+    /// Whether every value is a number of magnitude at most [`INPUT_BOUND`].
+    pub fn is_bounded(&self) -> bool {
+        [self.th, self.thd, self.thdd].iter().all(|v| all_bounded(v))
+    }
 }
 
 impl<T: Real> CartesianState<T> {
     /// Whether every value is finite.
     pub fn is_finite(&self) -> bool {
         [self.x, self.xd, self.xdd].iter().all(|v| all_finite(v))
+    }
+    /// Whether every value is a number of magnitude at most [`INPUT_BOUND`].
+    pub fn is_bounded(&self) -> bool {
+        [self.x, self.xd, self.xdd].iter().all(|v| all_bounded(v))
     }
 }

@@ -8,6 +8,24 @@ pub fn delta(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
 }
 
+/// Runs `delta torque --impl implementation --model model --input-form
+/// form` from `input` to `output`.
+pub fn torque(implementation: &str, model: &str, form: &str, input: &Path, output: &Path) -> Output {
+    delta(&[
+        "torque",
+        "--model",
+        model,
+        "--impl",
+        implementation,
+        "--input-form",
+        form,
+        "--input",
+        input.to_str().unwrap(),
+        "--output",
+        output.to_str().unwrap(),
+    ])
+}
+
 /// A fresh path `name` in the test's scratch directory `dir` (any file of
 /// that name is removed first).
 pub fn scratch(dir: &str, name: &str) -> PathBuf {

@@ -27,14 +27,10 @@ use crate::op::Op;
 use crate::signature::{OutputKind, Signature, Test};
 use std::collections::{HashMap, HashSet};
 
-/// The largest magnitude an input may have, in SI units (m, rad, s, N,
-/// N m): beyond it every entry point returns the invalid-input status
-/// before any arithmetic. A billion metres, radians per second or newton
-/// metres is far beyond any delta robot (the rates near a singular pose
-/// stay well below it), and keeps the products the dynamics form from
-/// inputs (at most the fourth power of a position, the square of a rate
-/// over a guarded pivot) from overflow in `float` as in `double`.
-pub const INPUT_BOUND: f64 = 1.0e9;
+/// The largest magnitude an input may have (the runtime's, which the
+/// hand-derived implementation applies too): beyond it every entry point
+/// returns the invalid-input status before any arithmetic.
+pub use delta_runtime::state::INPUT_BOUND;
 
 /// A domain an operation's argument must lie in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -6,7 +6,7 @@ use crate::error::Error;
 use crate::geometry::{consistency_tol, singular_tol, SQRT3_2};
 use crate::kinematics::{cartesian_to_mixed, joint_to_mixed};
 use crate::params::Params;
-use crate::real::Real;
+use crate::real::{all_bounded, Real};
 use crate::state::{CartesianState, JointState, MixedState};
 use crate::vec3::V3;
 
@@ -167,22 +167,25 @@ impl<T: Real, const COUPLED: bool> HandDerived<T, COUPLED> {
 }
 
 impl<T: Real, const COUPLED: bool> InverseDynamics<T> for HandDerived<T, COUPLED> {
+    // Every input within INPUT_BOUND, as the generated code checks them:
+    // the two implementations refuse the same rows (a finite 1e300 would
+    // otherwise give a finite but meaningless torque here).
     fn tau_mixed_ext(&self, s: &MixedState<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
-        if !s.is_finite() || !h_ext.is_none_or(|h| crate::real::all_finite(&h)) {
+        if !s.is_bounded() || !h_ext.is_none_or(|h| all_bounded(&h)) {
             return Err(Error::InvalidInput);
         }
         self.eval::<true>(s, h_ext)
     }
 
     fn tau_joint_ext(&self, s: &JointState<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
-        if !h_ext.is_none_or(|h| crate::real::all_finite(&h)) {
+        if !s.is_bounded() || !h_ext.is_none_or(|h| all_bounded(&h)) {
             return Err(Error::InvalidInput);
         }
         self.eval::<false>(&joint_to_mixed(&self.params, s)?, h_ext)
     }
 
     fn tau_cartesian_ext(&self, s: &CartesianState<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
-        if !h_ext.is_none_or(|h| crate::real::all_finite(&h)) {
+        if !s.is_bounded() || !h_ext.is_none_or(|h| all_bounded(&h)) {
             return Err(Error::InvalidInput);
         }
         self.eval::<false>(&cartesian_to_mixed(&self.params, s)?, h_ext)
