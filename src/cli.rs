@@ -211,7 +211,7 @@ pub struct TorqueArgs {
     /// The columns the input file holds.
     #[arg(long, value_enum, default_value = "mixed")]
     pub input_form: InputForm,
-    /// Robot parameters (TOML, keys of MODEL.md section 2); the D3-1200 when absent.
+    /// Robot parameters (TOML, keys of docs/model.md section 2); the D3-1200 when absent.
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// Input trajectory (CSV with a header).

@@ -228,7 +228,7 @@ pub fn runtime_stage(model: Model, form: Form) -> Option<Stage> {
     Some(Stage { per_eval: convert(&per_eval), prepare: prepare.total() })
 }
 
-/// The paper's Table 6 (MODEL.md section 8): `+ - * / sin cos total`.
+/// The paper's Table 6 (docs/model.md section 8): `+ - * / sin cos total`.
 fn paper_row(model: Model) -> Option<[u64; 7]> {
     match model {
         Model::Simplified => Some([50, 27, 79, 6, 7, 9, 178]),

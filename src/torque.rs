@@ -90,7 +90,9 @@ fn evaluate_mixed(
         Some(Projection::Cartesian) => return model.tau_cartesian_ext(&s.cartesian(), row.force),
         None => {}
     }
-    if !s.is_finite() {
+    // Beyond the input bound the residuals could overflow and call the row
+    // inconsistent: it is refused as the models refuse it.
+    if !s.is_bounded() {
         return Err(Error::InvalidInput);
     }
     let scale = p.l2 * p.l2;

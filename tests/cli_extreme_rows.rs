@@ -86,7 +86,12 @@ fn torque_refuses_extreme_rows_with_either_implementation_in_every_model_and_for
     // Per form, rows whose value of 1e300 (or -1e300, or 1e200, or 2e9: just
     // beyond the bound) is one of that form's inputs.
     let forms = [
-        ("mixed", vec![(3, "thd1", "1e300"), (4, "xdd", "1e300"), (5, "zd", "-1e300"), (6, "thdd3", "2e9")]),
+        // A position of 2e9 m is refused as input, not measured against the
+        // constraints (whose residuals it would overflow) as inconsistent.
+        (
+            "mixed",
+            vec![(3, "thd1", "1e300"), (4, "xdd", "1e300"), (5, "zd", "-1e300"), (6, "thdd3", "2e9"), (7, "x", "2e9")],
+        ),
         ("joint", vec![(3, "thd1", "1e300"), (6, "thdd3", "1e200"), (7, "th2", "2e9")]),
         ("cartesian", vec![(4, "xdd", "1e300"), (5, "zd", "-1e300"), (8, "y", "2e9")]),
     ];

@@ -15,7 +15,7 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// The D3-1200's joint angle at rest at x = [0, 0, -0.9] (MODEL.md section
+/// The D3-1200's joint angle at rest at x = [0, 0, -0.9] (docs/model.md section
 /// 6: 0.405845 rad), and the M_f torque that holds it there (-4.40220 N m).
 fn rest() -> (f64, f64) {
     use delta_runtime::{JointState, Params};
@@ -69,7 +69,7 @@ fn holding_torques_keep_the_robot_at_rest_and_torque_reads_the_states_back() {
     assert_eq!(rows.len(), 201);
     let (th, tau_rest) = rest();
     for r in &rows {
-        // MODEL.md's rest pose, held: the platform stays at [0, 0, -0.9].
+        // docs/model.md's rest pose, held: the platform stays at [0, 0, -0.9].
         assert!((r[3] + 0.9).abs() < 1e-9 && r[1].abs() < 1e-9 && r[2].abs() < 1e-9, "{r:?}");
         assert!((r[10] - th).abs() < 1e-9, "{r:?}");
     }

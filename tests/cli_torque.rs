@@ -244,7 +244,7 @@ fn unavailable_combinations_and_bad_arguments_exit_2() {
 
 #[test]
 fn hand_typed_mixed_input_is_named_inconsistent_and_can_be_accepted_or_projected() {
-    // MODEL.md's own check value, rounded to six digits: th = 0.405845 at x = [0, 0, -0.9].
+    // docs/model.md's own check value, rounded to six digits: th = 0.405845 at x = [0, 0, -0.9].
     let (input, output) = (tmp("typed.csv"), tmp("typed.out.csv"));
     std::fs::write(&input, format!("{MIXED_HEADER}\n0,0,-0.9,0,0,0,0,0,0,0.405845,0.405845,0.405845,0,0,0,0,0,0\n"))
         .unwrap();

@@ -506,11 +506,9 @@ fn the_float_build_calls_every_unreachable_pose_unreachable() {
     let p = Params::d3_1200();
     let mut rng = SplitMix64::new(32);
     let zero = [0.0; 3];
-    // Angles from -1.5 to 3.3 rad: every arm folded up or down, so that
-    // some 8% of the poses are out of reach.
     let lines: Vec<FormLine> = (0..3000)
         .map(|k| {
-            let th = [0; 3].map(|_| rng.uniform(-1.5, 3.3));
+            let th = common::folding_angles(&mut rng);
             (k % 3, 1, None, MixedState { x: zero, xd: zero, xdd: zero, th, thd: zero, thdd: zero })
         })
         .collect();

@@ -74,7 +74,6 @@ fn call(
     }
     args.push(k.clone());
     args.push(Value::Array(vec![0.0; n]));
-    args.extend((0..states).map(|_| Value::Array(vec![0.0; 3])));
     let (status, out) = prog.call(&format!("delta_{}_{entry}", model.short_name()), args).unwrap();
     let base = inputs.len() + usize::from(states > 0) + 1;
     let real = |v: &Value| match v {
@@ -218,8 +217,7 @@ fn the_real_build_calls_every_unreachable_joint_pose_unreachable() {
         let (_, k) = prepare(&prog, model, &p);
         let r = rust(model, &p);
         for _ in 0..400 {
-            // Angles from -1.5 to 3.3 rad: some 8% of the poses are out of reach.
-            let th = [0; 3].map(|_| rng.uniform(-1.5, 3.3));
+            let th = common::folding_angles(&mut rng);
             let want = r.tau_joint(&JointState { th, thd: zero, thdd: zero });
             if matches!(want, Err(Error::Unreachable { .. })) {
                 unreachable += 1;
@@ -277,10 +275,10 @@ fn a_broken_file_fails_the_parser_or_the_numbers() {
     let first = model_file.find(";\n").unwrap();
     let no_semicolon = format!("{}{}", &model_file[..first], &model_file[first + 1..]);
     assert!(Program::parse(&[&common, &no_semicolon]).is_err());
-    let no_end_if = model_file.replacen("END_IF\n", "\n", 1);
+    let no_end_if = model_file.replacen("END_IF;\n", "\n", 1);
     assert!(Program::parse(&[&common, &no_end_if]).is_err());
     // A coefficient's factor changed: it parses, and the torques are wrong.
-    let wrong = model_file.replacen(" * 0.5", " * 0.49", 1);
+    let wrong = model_file.replacen(" * LREAL#0.5", " * LREAL#0.49", 1);
     assert_ne!(wrong, model_file);
     let prog = Program::parse(&[&common, &wrong]).unwrap();
     let p = Params::d3_1200();
@@ -292,4 +290,108 @@ fn a_broken_file_fails_the_parser_or_the_numbers() {
         got.0 != 0 || rel(&got.1, &r.tau_mixed(st).unwrap()) > 1e-12
     });
     assert!(differs, "the altered file should compute other torques");
+}
+
+/// The common file and M_s's, with `change` made to one of them: the
+/// change must happen, the result parse leniently (as TwinCAT and CODESYS
+/// read it) and be refused in strict mode with a message that holds `says`.
+fn refused_in_strict_mode(file: &str, change: &dyn Fn(&str) -> String, says: &str) {
+    let files = files();
+    let text = |name: &str| files.iter().find(|f| f.0 == name).unwrap().1.clone();
+    let (mut common, mut model) = (text("delta_common.st"), text("delta_s.st"));
+    assert!(Program::parse(&[&common, &model]).is_ok(), "the emitted files are strict IEC");
+    let target = if file == "delta_common.st" { &mut common } else { &mut model };
+    let changed = change(target);
+    assert_ne!(&changed, target, "nothing changed");
+    *target = changed;
+    Program::parse_lenient(&[&common, &model]).unwrap_or_else(|e| panic!("the lenient reading refuses it: {e}"));
+    let e = Program::parse(&[&common, &model]).expect_err("strict mode accepted it");
+    assert!(e.contains(says), "{e}");
+}
+
+#[test]
+fn strict_mode_refuses_an_end_if_without_its_semicolon() {
+    refused_in_strict_mode("delta_s.st", &|t| t.replacen("END_IF;\n", "END_IF\n", 1), "END_IF without its ';'");
+}
+
+#[test]
+fn strict_mode_refuses_an_end_struct_without_its_semicolon() {
+    refused_in_strict_mode(
+        "delta_common.st",
+        &|t| t.replacen("END_STRUCT;\n", "END_STRUCT\n", 1),
+        "END_STRUCT without its ';'",
+    );
+}
+
+#[test]
+fn strict_mode_refuses_a_function_that_reads_a_global() {
+    refused_in_strict_mode(
+        "delta_s.st",
+        &|t| t.replacen("INT#1 (* DELTA_EINVAL *)", "DELTA_EINVAL", 1),
+        "reads the global DELTA_EINVAL",
+    );
+}
+
+#[test]
+fn strict_mode_refuses_an_anonymous_array_passed_between_functions() {
+    refused_in_strict_mode(
+        "delta_s.st",
+        &|t| t.replacen("    th : delta_vec3;", "    th : ARRAY[0..2] OF LREAL;", 1),
+        "anonymous ARRAY",
+    );
+}
+
+#[test]
+fn strict_mode_refuses_an_untyped_literal() {
+    refused_in_strict_mode("delta_s.st", &|t| t.replacen("LREAL#0.5", "0.5", 1), "untyped literal 0.5");
+}
+
+#[test]
+fn strict_mode_refuses_a_line_longer_than_200_characters() {
+    // The parameter rules, one per line, joined into one.
+    refused_in_strict_mode("delta_common.st", &|t| t.replace("\n        AND ", " AND "), "more than 200");
+}
+
+/// A caller's function as a PLC program writes one: the state outputs left
+/// out of one call and bound with `=>` in another.
+const CALLER: &str = "FUNCTION caller : LREAL
+VAR_INPUT
+    th : delta_vec3;
+    with_state : BOOL;
+END_VAR
+VAR_IN_OUT
+    k : delta_s_coeffs;
+END_VAR
+VAR
+    zero, tau, x : delta_vec3;
+    status : INT;
+END_VAR
+IF with_state THEN
+    status := delta_s_tau_joint(th := th, thd := zero, thdd := zero, with_state := TRUE, k := k, tau := tau,
+        x_out => x);
+    caller := x[2];
+ELSE
+    status := delta_s_tau_joint(th := th, thd := zero, thdd := zero, with_state := FALSE, k := k, tau := tau);
+    caller := tau[0];
+END_IF;
+END_FUNCTION
+";
+
+#[test]
+fn a_call_may_leave_the_state_outputs_out() {
+    let files = files();
+    let text = |name: &str| files.iter().find(|f| f.0 == name).unwrap().1.as_str();
+    let prog = Program::parse(&[text("delta_common.st"), text("delta_s.st"), CALLER]).unwrap();
+    let p = Params::d3_1200();
+    let (_, k) = prepare(&prog, Model::Simplified, &p);
+    let th = [0.3, 0.5, 0.7];
+    let r = rust(Model::Simplified, &p);
+    let zero = [0.0; 3];
+    let want = r.tau_joint(&JointState { th, thd: zero, thdd: zero }).unwrap();
+    let x = delta_runtime::kinematics::forward_kinematics(&p, th).unwrap();
+    for (with_state, expected) in [(false, want[0]), (true, x[2])] {
+        let (got, _) = prog.call("caller", vec![arr(th), Value::Bool(with_state), k.clone()]).unwrap();
+        let Value::Real(got) = got else { panic!("{got:?}") };
+        assert!((got - expected).abs() <= 1e-12 * expected.abs().max(1.0), "with_state {with_state}: {got} {expected}");
+    }
 }

@@ -130,7 +130,7 @@ fn unreachable_singular_and_non_finite_poses_are_errors() {
         let joint = |th: [f64; 3]| JointState { th, thd: zero, thdd: zero };
         assert_eq!(model.tau_joint(&joint([2.3, 1.38, -0.07])), Err(Error::Unreachable { arm: None }));
         assert_eq!(model.tau_joint(&joint([0.4, f64::INFINITY, 0.4])), Err(Error::InvalidInput));
-        // MODEL.md's check values, from all three entry points.
+        // docs/model.md's check values, from all three entry points.
         let rest = cart([0.0, 0.0, -0.9]);
         let tau = model.tau_cartesian(&rest).unwrap();
         let th = delta_runtime::kinematics::inverse_kinematics(&p, rest.x).unwrap();

@@ -121,7 +121,7 @@ fn base_parameters_have_full_rank_and_reproduce_the_torques() {
 
 #[test]
 fn base_parameters_are_the_known_combinations() {
-    // M_s: the platform mass with the payload, m1 and m2 (MODEL.md section 3);
+    // M_s: the platform mass with the payload, m1 and m2 (docs/model.md section 3);
     // M_f: four inertial combinations (the translational mass, the first and
     // second moments of the arm about the motor axis, and the rod's coupling),
     // every one with the passive link's parameters in it.

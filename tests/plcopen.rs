@@ -75,11 +75,17 @@ fn structured_text(doc: &Document) -> String {
     let mut st = String::new();
     let types = child(root, "types");
     for t in children(child(types, "dataTypes"), "dataType") {
-        st += &format!("TYPE {} :\nSTRUCT\n", t.attribute("name").unwrap());
-        for v in children(child(child(t, "baseType"), "struct"), "variable") {
+        let name = t.attribute("name").unwrap();
+        let base = child(t, "baseType");
+        if base.children().any(|c| c.is_element() && c.tag_name().name() == "array") {
+            st += &format!("TYPE {name} : {};\nEND_TYPE\n", st_type(base));
+            continue;
+        }
+        st += &format!("TYPE {name} :\nSTRUCT\n");
+        for v in children(child(base, "struct"), "variable") {
             st += &format!("    {} : {};\n", v.attribute("name").unwrap(), st_type(child(v, "type")));
         }
-        st += "END_STRUCT\nEND_TYPE\n";
+        st += "END_STRUCT;\nEND_TYPE\n";
     }
     let config = child(child(child(root, "instances"), "configurations"), "configuration");
     let globals = child(config, "globalVars");
@@ -98,6 +104,7 @@ fn structured_text(doc: &Document) -> String {
             let kind = match block.tag_name().name() {
                 "inputVars" => "VAR_INPUT",
                 "inOutVars" => "VAR_IN_OUT",
+                "outputVars" => "VAR_OUTPUT",
                 "localVars" => "VAR",
                 other => panic!("an unexpected variable list {other}"),
             };

@@ -1,5 +1,5 @@
 //! The hand-derived runtime agrees with the hyper-dual oracle, which
-//! differentiates the Lagrangians exactly as MODEL.md writes them.
+//! differentiates the Lagrangians exactly as docs/model.md writes them.
 
 mod common;
 

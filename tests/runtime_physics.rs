@@ -1,4 +1,4 @@
-//! Physical checks of the hand-derived runtime: MODEL.md's check values,
+//! Physical checks of the hand-derived runtime: docs/model.md's check values,
 //! power balance, the three-fold symmetry, kinematic round trips, and the
 //! consistency of the rate maps.
 

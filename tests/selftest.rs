@@ -98,16 +98,37 @@ fn run_c(out: &Path, files: &[File], extra: &[&str]) -> [i32; 3] {
 
 /// `text` with the expected value of its first comparison of `target`
 /// moved by three times its bound (the literal spelled for C or ST).
-fn perturbed(text: &str, target: &str, c_float: bool) -> String {
+/// How the language writes a literal of the build's type.
+#[derive(Clone, Copy)]
+enum Suffix {
+    /// C `double`: `1.5`.
+    C,
+    /// C `float`: `1.5f`.
+    CFloat,
+    /// Structured Text: `LREAL#1.5` or `REAL#1.5`.
+    St(&'static str),
+}
+
+fn perturbed(text: &str, target: &str, suffix: Suffix) -> String {
     let head = format!("delta_selftest_far({target}, ");
     let at = text.find(&head).unwrap_or_else(|| panic!("no comparison of {target}")) + head.len();
-    // The expected literal may be parenthesised, `(-1.5)`; the bound is positive.
+    // The expected literal may be parenthesised, `(-1.5)`, and typed,
+    // `(-LREAL#1.5)`; the bound is positive.
     let comma = at + text[at..].find(", ").unwrap();
     let bound_text = &text[comma + 2..];
     let bound_text = &bound_text[..bound_text.find(')').unwrap()];
-    let number = |s: &str| s.trim().trim_matches(['(', ')']).trim_end_matches('f').parse::<f64>().unwrap();
+    let number = |s: &str| {
+        let s = s.trim().trim_matches(['(', ')']);
+        let (sign, s) = s.strip_prefix('-').map_or((1.0, s), |rest| (-1.0, rest));
+        sign * s.rsplit('#').next().unwrap().trim_end_matches('f').parse::<f64>().unwrap()
+    };
     let (want, bound) = (number(&text[at..comma]), number(bound_text));
-    let moved = format!("({:.17E}{})", want + 3.0 * bound, if c_float { "f" } else { "" });
+    let moved = want + 3.0 * bound;
+    let moved = match suffix {
+        Suffix::C => format!("({moved:.17E})"),
+        Suffix::CFloat => format!("({moved:.17E}f)"),
+        Suffix::St(real) => format!("({real}#{moved:.17E})"),
+    };
     format!("{}{moved}{}", &text[..at], &text[comma..])
 }
 
@@ -140,21 +161,44 @@ fn the_c_self_test_counts_a_perturbed_expected_value() {
         let mut files = c_files(Robot::D3, float, false);
         let f = files.iter_mut().find(|f| f.path == "delta_f.c").unwrap();
         let before = f.text.clone();
-        f.text = perturbed(&f.text, "tau[1]", float == Float::F32);
+        f.text = perturbed(&f.text, "tau[1]", c_suffix(float));
         assert_ne!(f.text, before);
         assert_eq!(run_c(&dir(name), &files, &[]), [0, 1, 0], "{name}");
         // A state result too: the joint state a Cartesian call returns.
         let f = files.iter_mut().find(|f| f.path == "delta_s.c").unwrap();
-        f.text = perturbed(&f.text, "joint.th[2]", float == Float::F32);
+        f.text = perturbed(&f.text, "joint.th[2]", c_suffix(float));
         assert_eq!(run_c(&dir(name), &files, &[]), [1, 1, 0], "{name}");
     }
 }
 
-/// The count `delta_<m>_selftest` returns from the ST files `files`.
+/// C's literal suffix for `float`.
+fn c_suffix(float: Float) -> Suffix {
+    match float {
+        Float::F64 => Suffix::C,
+        Float::F32 => Suffix::CFloat,
+    }
+}
+
+/// Structured Text's real type for `float`.
+fn st_real(float: Float) -> &'static str {
+    match float {
+        Float::F64 => "LREAL",
+        Float::F32 => "REAL",
+    }
+}
+
+/// The count `delta_<m>_selftest` returns from the ST files `files`, read
+/// as strict IEC 61131-3.
 fn run_st(files: &[File], model: Model) -> i64 {
+    run_st_as(files, model, Program::parse)
+}
+
+/// The same, with the files read by `parse` (a mutation may lengthen a
+/// line past strict mode's limit).
+fn run_st_as(files: &[File], model: Model, parse: fn(&[&str]) -> Result<Program, String>) -> i64 {
     let text = |name: &str| files.iter().find(|f| f.path == name).map(|f| f.text.as_str()).unwrap();
     let m = model.short_name();
-    let prog = Program::parse(&[text("delta_common.st"), text(&format!("delta_{m}.st"))]).unwrap();
+    let prog = parse(&[text("delta_common.st"), text(&format!("delta_{m}.st"))]).unwrap();
     match prog.call(&format!("delta_{m}_selftest"), vec![]).unwrap().0 {
         Value::Real(n) => n as i64,
         other => panic!("{other:?}"),
@@ -182,18 +226,21 @@ fn the_structured_text_self_test_counts_a_perturbed_expected_value() {
     for float in [Float::F64, Float::F32] {
         let mut files = st_files(Robot::D3, float);
         let k = files.iter().position(|f| f.path == "delta_fp.st").unwrap();
-        files[k].text = perturbed(&files[k].text, "tau[0]", false);
+        let real = st_real(float);
+        files[k].text = perturbed(&files[k].text, "tau[0]", Suffix::St(real));
         assert_eq!(run_st(&files, Model::PaperForm), 1, "{float:?}");
-        files[k].text = perturbed(&files[k].text, "x_out[0]", false);
+        files[k].text = perturbed(&files[k].text, "x_out[0]", Suffix::St(real));
         assert_eq!(run_st(&files, Model::PaperForm), 2, "{float:?}");
         assert_eq!(run_st(&files, Model::Full), 0, "{float:?}");
         // Results a failing call must leave alone: without the zeroing
         // before the unreachable pose, its array still holds the previous
         // call's torques, and the three count, for each of the two robots.
-        let zeroed = "    tau[0] := 0.0;\n    tau[1] := 0.0;\n    tau[2] := 0.0;\n    status := delta_f_tau_cartesian(";
+        let zeroed = format!(
+            "    tau[0] := {real}#0.0;\n    tau[1] := {real}#0.0;\n    tau[2] := {real}#0.0;\n    status := delta_f_tau_cartesian("
+        );
         let k = files.iter().position(|f| f.path == "delta_f.st").unwrap();
-        assert!(files[k].text.contains(zeroed), "{float:?}");
-        files[k].text = files[k].text.replace(zeroed, "    status := delta_f_tau_cartesian(");
+        assert!(files[k].text.contains(&zeroed), "{float:?}");
+        files[k].text = files[k].text.replace(&zeroed, "    status := delta_f_tau_cartesian(");
         assert_eq!(run_st(&files, Model::Full), 6, "{float:?}");
     }
 }
@@ -211,19 +258,24 @@ fn without_the_self_test_neither_the_c_nor_the_structured_text_has_one() {
 /// sign, a doubled viscous term, a dropped rotor term, and the friction of
 /// arms 1 and 2 swapped. `read` spells a parameter's read (`p->fv1`,
 /// `p.fv1`).
-fn mutations(text: &str, split: &str, read: &dyn Fn(&str) -> String) -> Vec<(&'static str, String)> {
+fn mutations(
+    text: &str,
+    split: &str,
+    read: &dyn Fn(&str) -> String,
+    lit: &dyn Fn(f64) -> String,
+) -> Vec<(&'static str, String)> {
     let at = text.find(split).expect("the self-test");
     let (code, test) = text.split_at(at);
     let swap = |c: &str, a: &str, b: &str| c.replace(a, "\u{1}").replace(b, a).replace('\u{1}', b);
     let mut out = vec![
-        ("a flipped Coulomb sign", code.replace("delta_sign(", "(-1.0) * delta_sign(")),
+        ("a flipped Coulomb sign", code.replace("delta_sign(", &format!("({}) * delta_sign(", lit(-1.0)))),
         (
             "a doubled viscous term",
             ["fv1", "fv2", "fv3"]
                 .iter()
-                .fold(code.to_string(), |c, f| c.replace(&read(f), &format!("(2.0 * {})", read(f)))),
+                .fold(code.to_string(), |c, f| c.replace(&read(f), &format!("({} * {})", lit(2.0), read(f)))),
         ),
-        ("a dropped rotor term", code.replace(&read("I3"), &format!("(0.0 * {})", read("I3")))),
+        ("a dropped rotor term", code.replace(&read("I3"), &format!("({} * {})", lit(0.0), read("I3")))),
         ("arms 1 and 2 swapped", swap(&swap(code, &read("fc1"), &read("fc2")), &read("fv1"), &read("fv2"))),
     ];
     for (what, c) in &mut out {
@@ -241,7 +293,9 @@ fn the_self_test_catches_wrong_friction_rotor_and_arm_terms() {
     let files = c_files(Robot::D3, Float::F64, false);
     let f = files.iter().position(|f| f.path == "delta_f.c").unwrap();
     for (k, (what, text)) in
-        mutations(&files[f].text, "int delta_f_selftest(void)", &|p| format!("p->{p}")).into_iter().enumerate()
+        mutations(&files[f].text, "int delta_f_selftest(void)", &|p| format!("p->{p}"), &|v| format!("{v:?}"))
+            .into_iter()
+            .enumerate()
     {
         let mut mutated = files.clone();
         mutated[f].text = text;
@@ -250,9 +304,15 @@ fn the_self_test_catches_wrong_friction_rotor_and_arm_terms() {
     }
     let files = st_files(Robot::D3, Float::F64);
     let f = files.iter().position(|f| f.path == "delta_f.st").unwrap();
-    for (what, text) in mutations(&files[f].text, "FUNCTION delta_f_selftest", &|p| format!("p.{p}")) {
+    for (what, text) in mutations(&files[f].text, "FUNCTION delta_f_selftest", &|p| format!("p.{p}"), &|v| {
+        if v < 0.0 {
+            format!("-LREAL#{:?}", -v)
+        } else {
+            format!("LREAL#{v:?}")
+        }
+    }) {
         let mut mutated = files.clone();
         mutated[f].text = text;
-        assert!(run_st(&mutated, Model::Full) > 0, "Structured Text, {what}");
+        assert!(run_st_as(&mutated, Model::Full, Program::parse_lenient) > 0, "Structured Text, {what}");
     }
 }

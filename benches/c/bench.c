@@ -3,7 +3,7 @@
  * included header-only (delta generate --c-inline) so that the compiler can
  * inline them. Built and run by benches/c_program.rs.
  *
- * Input on stdin: the 21 parameters (MODEL.md order), the number of states,
+ * Input on stdin: the 21 parameters (docs/model.md order), the number of states,
  * then per state the 18 mixed-form values x, xd, xdd, th, thd, thdd.
  * Arguments: passes per round, rounds. Output: per entry point
  *   <model> <form> <median ns per evaluation> <failed calls>

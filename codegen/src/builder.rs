@@ -117,7 +117,7 @@ impl Builder {
         self
     }
 
-    /// Concrete parameter values, by their MODEL.md names (`r_f`, `I2`, ...):
+    /// Concrete parameter values, by their docs/model.md names (`r_f`, `I2`, ...):
     /// folded into the code on request, and the robot of the C and
     /// Structured Text self-test (the D3-1200 without them).
     pub fn params<S: Into<String>>(mut self, values: impl IntoIterator<Item = (S, f64)>) -> Self {
@@ -125,7 +125,7 @@ impl Builder {
         self
     }
 
-    /// The parameters in the TOML file at `path` (the keys of MODEL.md
+    /// The parameters in the TOML file at `path` (the keys of docs/model.md
     /// section 2, read exactly as `delta --params` reads them), validated.
     /// A build script using it should also print
     /// `cargo:rerun-if-changed=<path>`.

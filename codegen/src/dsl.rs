@@ -1,5 +1,5 @@
 //! A small DSL over the [`Graph`]: [`Expr`] and [`Vec3`] handles with operator
-//! overloading, so that a model file reads like MODEL.md.
+//! overloading, so that a model file reads like docs/model.md.
 //!
 //! ```text
 //! let ctx = Ctx::new();

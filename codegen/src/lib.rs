@@ -2,7 +2,7 @@
 //!
 //! The generator: a Lagrangian written as physics in a small DSL over a
 //! hash-consed expression DAG, differentiated symbolically, turned into
-//! constrained inverse dynamics for the models of MODEL.md ([`models`]),
+//! constrained inverse dynamics for the models of docs/model.md ([`models`]),
 //! optimised with an e-graph ([`optimize`]) and written as straight-line
 //! Rust or C ([`emit`]).
 //!

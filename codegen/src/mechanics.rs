@@ -2,7 +2,7 @@
 //!
 //! Given `L(q, qd)` and holonomic constraints `F(q) = 0` over coordinates
 //! split into three unactuated Cartesian ones `x` and three actuated joints
-//! `th` (MODEL.md section 6):
+//! `th` (docs/model.md section 6):
 //!
 //! ```text
 //! E      = d/dt dL/dqd - dL/dq              (reverse-mode gradient, forward-mode d/dt)

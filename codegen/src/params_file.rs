@@ -1,4 +1,4 @@
-//! Reading robot parameter files (TOML, the keys of MODEL.md section 2): one
+//! Reading robot parameter files (TOML, the keys of docs/model.md section 2): one
 //! reader for the command line and for build scripts ([`crate::Builder::params_file`]).
 
 use delta_runtime::{Params, ParamsFile};
@@ -31,7 +31,7 @@ pub fn parse(file: &str, text: &str) -> Result<Params, String> {
 }
 
 /// The parameters as a file [`parse`] reads back to the same values: every
-/// key of MODEL.md section 2 and the friction arrays `fv`, `fc`, shortest
+/// key of docs/model.md section 2 and the friction arrays `fv`, `fc`, shortest
 /// round-trip decimal form.
 pub fn to_toml(p: &Params) -> String {
     let mut out: String =
@@ -52,7 +52,7 @@ fn is_friction(field: &str) -> bool {
 fn describe(file: &str, text: &str, e: &toml::de::Error) -> String {
     let message = e.message();
     if let Some(key) = message.strip_prefix("missing field `").and_then(|m| m.split('`').next()) {
-        return format!("{file}: the top-level table has no key '{key}' (required, MODEL.md section 2)");
+        return format!("{file}: the top-level table has no key '{key}' (required, docs/model.md section 2)");
     }
     let Some(span) = e.span() else { return format!("{file}: {message}") };
     let start = span.start.min(text.len());

@@ -28,10 +28,10 @@ pub enum Rule {
     NonNegative,
 }
 
-/// One robot parameter (MODEL.md section 2).
+/// One robot parameter (docs/model.md section 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ParamSpec {
-    /// The MODEL.md name, also the C field and the TOML key (`r_f`, `I1`).
+    /// The docs/model.md name, also the C field and the TOML key (`r_f`, `I1`).
     pub name: &'static str,
     /// The field of `delta_runtime::Params` (`r_f`, `i1`).
     pub field: &'static str,
@@ -43,7 +43,7 @@ const fn param(name: &'static str, field: &'static str, rule: Rule) -> ParamSpec
     ParamSpec { name, field, rule }
 }
 
-/// The parameters, in MODEL.md order: the order of `delta_params` in C, of
+/// The parameters, in docs/model.md order: the order of `delta_params` in C, of
 /// parameter slices everywhere, and of `delta_runtime::Params::fields`.
 pub const PARAMS: [ParamSpec; 21] = [
     param("r_f", "r_f", Rule::Positive),
@@ -150,14 +150,31 @@ pub enum Status {
 }
 
 impl Status {
-    /// The C status codes, in value order: `(name, value, comment)`.
-    pub const C_CODES: [(&'static str, i32, &'static str); 5] = [
-        ("DELTA_OK", 0, ""),
-        ("DELTA_EINVAL", 1, "invalid parameters, or an input NaN, infinite or beyond DELTA_INPUT_BOUND"),
-        ("DELTA_ESINGULAR", 2, "singular configuration"),
-        ("DELTA_EUNREACHABLE", 3, "pose outside the workspace"),
-        ("DELTA_EINCONSISTENT", 4, "mixed state whose positions and angles violate the constraints"),
-    ];
+    /// Every status, in the order of their codes.
+    pub const ALL: [Status; 5] =
+        [Status::Ok, Status::Invalid, Status::Singular, Status::Unreachable, Status::Inconsistent];
+
+    /// The comment of the code's declaration in C and ST (empty for `DELTA_OK`).
+    pub fn code_comment(self) -> &'static str {
+        match self {
+            Status::Ok => "",
+            Status::Invalid => "invalid parameters, or an input NaN, infinite or beyond DELTA_INPUT_BOUND",
+            Status::Singular => "singular configuration",
+            Status::Unreachable => "pose outside the workspace",
+            Status::Inconsistent => "mixed state whose positions and angles violate the constraints",
+        }
+    }
+
+    /// The code's number (as C's `DELTA_*` macros have it).
+    pub fn code(self) -> i32 {
+        match self {
+            Status::Ok => 0,
+            Status::Invalid => 1,
+            Status::Singular => 2,
+            Status::Unreachable => 3,
+            Status::Inconsistent => 4,
+        }
+    }
 
     /// The C code's name.
     pub fn c_name(self) -> &'static str {

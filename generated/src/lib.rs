@@ -23,7 +23,7 @@
 //! use delta_generated::Simplified;
 //! use delta_runtime::{Error, MixedState, Params};
 //! let model = Simplified::<f64>::new(&Params::d3_1200())?;
-//! // At rest at x = [0, 0, -0.9] (MODEL.md section 6: th_i = 0.405845 rad).
+//! // At rest at x = [0, 0, -0.9] (docs/model.md section 6: th_i = 0.405845 rad).
 //! let th = delta_runtime::kinematics::inverse_kinematics(model.params(), [0.0, 0.0, -0.9])?;
 //! let rest = MixedState { x: [0.0, 0.0, -0.9], xd: [0.0; 3], xdd: [0.0; 3], th, thd: [0.0; 3], thdd: [0.0; 3] };
 //! let tau = model.tau_mixed(&rest)?;

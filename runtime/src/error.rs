@@ -6,7 +6,7 @@ use core::fmt;
 /// Why a torque, a pose or a rate could not be computed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Error {
-    /// The parameter set violates a condition of MODEL.md section 2.
+    /// The parameter set violates a condition of docs/model.md section 2.
     Params(ParamError),
     /// An input value is NaN, infinite or beyond
     /// [`crate::state::INPUT_BOUND`] (1e9 in SI units, in the generated code
@@ -18,7 +18,7 @@ pub enum Error {
         /// The arm, 1 to 3.
         arm: u8,
         /// The arm's constraint residual `F_i = |x - j'_i|^2 - l2^2`, in m^2
-        /// (MODEL.md's scale; relative to `l2^2` it is what the consistency
+        /// (docs/model.md's scale; relative to `l2^2` it is what the consistency
         /// tolerance bounds).
         residual: f64,
     },

@@ -1,4 +1,4 @@
-//! Fixed geometry of the three arms (MODEL.md section 1) and the numerical
+//! Fixed geometry of the three arms (docs/model.md section 1) and the numerical
 //! tolerances that decide when a pose is singular or a state inconsistent.
 
 use crate::real::Real;

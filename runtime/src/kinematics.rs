@@ -1,5 +1,5 @@
 //! Inverse and forward kinematics, and the rate and acceleration maps between
-//! joint and Cartesian space (MODEL.md sections 1 and 6).
+//! joint and Cartesian space (docs/model.md sections 1 and 6).
 //!
 //! Everything works in the shrunk geometry: the platform is a point `x`, the
 //! motor circle has radius `r = r_f - r_e`, and arm `i`'s elbow is
@@ -149,7 +149,7 @@ pub fn forward_kinematics<T: Real>(p: &Params, th: [T; 3]) -> Result<[T; 3], Err
     let gram = n.norm2();
     // Singular when the elbows are collinear (n = 0), and when their plane
     // is vertical (n_z = 0): the two solutions are then level, and neither is
-    // the lower one MODEL.md asks for.
+    // the lower one docs/model.md asks for.
     let reach2 = (p.l1 + p.r()) * (p.l1 + p.r());
     let scale4 = T::from_f64(reach2 * reach2);
     if !(gram * n.z * n.z > singular_tol::<T>() * scale4 * scale4) {

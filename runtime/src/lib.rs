@@ -2,7 +2,7 @@
 //!
 //! What a delta-robot controller links: robot [`Params`], the [`Real`] scalar
 //! trait, kinematics, the error type, and the hand-derived inverse dynamics of
-//! the simplified model M_s and the full model M_f (see `MODEL.md`), which are
+//! the simplified model M_s and the full model M_f (see `docs/model.md`), which are
 //! also the reference the generated code is checked against.
 //!
 //! ```
@@ -10,7 +10,7 @@
 //! let model = Full::<f64>::new(&Params::d3_1200())?;
 //! let at_rest = CartesianState { x: [0.0, 0.0, -0.9], xd: [0.0; 3], xdd: [0.0; 3] };
 //! let tau = model.tau_cartesian(&at_rest)?;
-//! assert!((tau[0] + 4.40220).abs() < 1e-5); // MODEL.md section 6 check value
+//! assert!((tau[0] + 4.40220).abs() < 1e-5); // docs/model.md section 6 check value
 //! # Ok::<(), delta_runtime::Error>(())
 //! ```
 //!

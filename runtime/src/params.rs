@@ -1,10 +1,10 @@
-//! Robot parameters (MODEL.md section 2) and their validation.
+//! Robot parameters (docs/model.md section 2) and their validation.
 
 use core::fmt;
 
 /// The geometric and inertial parameters of a delta robot, in SI units.
 ///
-/// Field names follow MODEL.md section 2; the inertias `I1`, `I2`, `I3` are
+/// Field names follow docs/model.md section 2; the inertias `I1`, `I2`, `I3` are
 /// spelled `i1`, `i2`, `i3` here (Rust field style) and `I1`, `I2`, `I3` in
 /// parameter files and error messages.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,7 +57,7 @@ pub struct Params {
 /// One violated condition on a parameter set: which field, and what is wrong.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ParamError {
-    /// The field, spelled as in MODEL.md (`r_f`, `I2`, ...).
+    /// The field, spelled as in docs/model.md (`r_f`, `I2`, ...).
     pub field: &'static str,
     /// The condition it violates.
     pub problem: ParamProblem,
@@ -121,7 +121,7 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 impl Params {
-    /// The SIPRO D3-1200 of the paper's Table 1, with MODEL.md's defaults
+    /// The SIPRO D3-1200 of the paper's Table 1, with docs/model.md's defaults
     /// (`I2 = m2 l2^2 / 12`, `I3 = 0`, `kr = 1`, no payload, `g = 9.81`).
     pub fn d3_1200() -> Self {
         let (m2, l2) = (0.39, 0.9);
@@ -156,7 +156,7 @@ impl Params {
         m2 * l2 * l2 / 12.0
     }
 
-    /// The fields in MODEL.md order, with their MODEL.md names.
+    /// The fields in docs/model.md order, with their docs/model.md names.
     pub fn fields(&self) -> [(&'static str, f64); 21] {
         [
             ("r_f", self.r_f),
@@ -189,7 +189,7 @@ impl Params {
         Params { r_f, r_e, l1, l2, a1, a2, m0, m1, m2, i1, i2, i3, kr, m_p, g, fv1, fv2, fv3, fc1, fc2, fc3 }
     }
 
-    /// Checks every condition of MODEL.md section 2 and returns the first
+    /// Checks every condition of docs/model.md section 2 and returns the first
     /// violation, naming the field.
     pub fn validate(&self) -> Result<(), ParamError> {
         let err = |field, problem| Err(ParamError { field, problem });
@@ -249,7 +249,7 @@ impl Params {
         Ok(())
     }
 
-    /// The shrunk radius `r = r_f - r_e` (MODEL.md section 1).
+    /// The shrunk radius `r = r_f - r_e` (docs/model.md section 1).
     pub fn r(&self) -> f64 {
         self.r_f - self.r_e
     }

@@ -1,10 +1,10 @@
-//! The parameter-file form of [`Params`] (serde), with MODEL.md's keys and
+//! The parameter-file form of [`Params`] (serde), with docs/model.md's keys and
 //! defaults, and the joint friction as two arrays `fv = [..]`, `fc = [..]`.
 
 use crate::params::Params;
 use serde::Deserialize;
 
-/// Parameters as written in a file: the keys of MODEL.md section 2 spelled
+/// Parameters as written in a file: the keys of docs/model.md section 2 spelled
 /// exactly as there; `I2`, `I3`, `kr`, `m_p` and `g` are optional. Unknown keys
 /// are rejected by the deserializer, which names them.
 #[derive(Clone, Copy, Debug, Deserialize)]

@@ -42,7 +42,7 @@ pub trait Regressor<T: Real> {
 pub const COLUMNS: usize = 17;
 
 /// One standard parameter: a product `factor * lever^power` of physical
-/// parameters, spelled with the names of MODEL.md section 2.
+/// parameters, spelled with the names of docs/model.md section 2.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StandardParam {
     /// How it is written: `m1 a1^2`, `I3 kr^2`, `fv2`.
@@ -82,7 +82,7 @@ pub const STANDARD: [StandardParam; COLUMNS] = [
 /// the torques (they only multiply the factors).
 pub const LEVERS: [&str; 3] = ["a1", "a2", "kr"];
 
-/// The value of parameter `name` (MODEL.md spelling) in `p`.
+/// The value of parameter `name` (docs/model.md spelling) in `p`.
 pub fn param_value(p: &Params, name: &str) -> Option<f64> {
     p.fields().iter().find(|f| f.0 == name).map(|f| f.1)
 }

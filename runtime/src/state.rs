@@ -1,4 +1,4 @@
-//! The three forms in which a controller hands a state to a model (MODEL.md section 6).
+//! The three forms in which a controller hands a state to a model (docs/model.md section 6).
 
 use crate::real::{all_bounded, all_finite, Real};
 

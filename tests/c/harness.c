@@ -2,7 +2,7 @@
  * prints statuses and torques. Not part of the generated code (it uses
  * stdio); compiled with the same warnings as the generated files.
  *
- * Input: a line of 21 parameters (MODEL.md order), then lines of
+ * Input: a line of 21 parameters (docs/model.md order), then lines of
  *   model form ext v1 .. vn [h1 h2 h3]
  * with model 0 = M_s, 1 = M_f, 2 = M_fp; form 0 = mixed (n = 18), 1 = joint
  * (th, thd, thdd), 2 = Cartesian (x, xd, xdd), 3 = forward dynamics (th,

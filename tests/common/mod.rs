@@ -54,3 +54,10 @@ pub fn tangential_rod_pose(p: &Params) -> ([f64; 3], [f64; 3]) {
     let th = delta_runtime::kinematics::inverse_kinematics(p, x).expect("arms 2 and 3 reach the pose");
     (x, [th1, th[1], th[2]])
 }
+
+/// Joint angles drawn from -1.5 to 3.3 rad: every arm folded up or down, so
+/// that some 8% of the poses are out of reach of the D3-1200 (the float
+/// builds' tests of unreachable poses).
+pub fn folding_angles(rng: &mut delta_runtime::sample::SplitMix64) -> [f64; 3] {
+    [0; 3].map(|_| rng.uniform(-1.5, 3.3))
+}

@@ -1,4 +1,4 @@
-//! An independent oracle for the inverse dynamics: the energies of MODEL.md
+//! An independent oracle for the inverse dynamics: the energies of docs/model.md
 //! sections 3, 4 (first block, with p_i and u_i) and 5 written as functions of
 //! positions, velocities obtained by differentiating the positions along qd
 //! (dual numbers), and the Euler-Lagrange terms and the constraint Jacobian
@@ -9,7 +9,7 @@ use delta_runtime::{MixedState, Params};
 use nalgebra::{Matrix3, Vector3};
 use num_dual::{Dual, DualNum, HyperDual64};
 
-/// The three models of MODEL.md.
+/// The three models of docs/model.md.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Model {
     S,
@@ -30,7 +30,7 @@ fn alpha(i: usize) -> f64 {
     i as f64 * 2.0 * std::f64::consts::PI / 3.0
 }
 
-/// The shrunk elbow j'_i of MODEL.md section 1, computed from alpha_i with
+/// The shrunk elbow j'_i of docs/model.md section 1, computed from alpha_i with
 /// sin and cos (not from tabulated constants).
 fn elbow<D: DualNum<f64> + Copy>(p: &Params, i: usize, th: D) -> V<D> {
     let (ca, sa) = (alpha(i).cos(), alpha(i).sin());

@@ -1,73 +1,128 @@
 //! An interpreter of exactly the Structured Text subset the ST backend
 //! emits (written for the tests, independent of the emitter): `TYPE`
-//! structs of reals and real arrays, `VAR_GLOBAL CONSTANT` integers, and
-//! `FUNCTION`s with `VAR_INPUT`, `VAR_IN_OUT` and `VAR` blocks, assignments,
-//! `IF`/`ELSIF`/`ELSE`, the IEC operators, the functions `ABS`, `SQRT`,
-//! `SIN`, `COS`, `ASIN`, `ACOS`, `ATAN`, and calls of the file's own
-//! functions, positional in expressions or formal (`name := value`) as a
-//! statement's right-hand side, where a `VAR_IN_OUT` argument is written
-//! back. Values are evaluated in `f64`, or rounded to `f32` after every
-//! operation when the files declare `REAL` (the float build). Anything else
-//! is a parse error, so that a broken file fails.
+//! structs of reals and real arrays and named array types, `VAR_GLOBAL
+//! CONSTANT` integers, and `FUNCTION`s with `VAR_INPUT`, `VAR_IN_OUT`,
+//! `VAR_OUTPUT` and `VAR` blocks, assignments, `IF`/`ELSIF`/`ELSE`, the IEC
+//! operators, typed literals (`LREAL#0.5`, `INT#3`), the functions `ABS`,
+//! `SQRT`, `SIN`, `COS`, `ASIN`, `ACOS`, `ATAN`, and calls of the file's
+//! own functions, positional in expressions or formal (`name := value`,
+//! `output => place`) as a statement's right-hand side, where a
+//! `VAR_IN_OUT` argument is written back and an output may be left out.
+//! Values are evaluated in `f64`, or rounded to `f32` after every operation
+//! when the files declare `REAL` (the float build). Anything else is a
+//! parse error, so that a broken file fails.
+//!
+//! [`Program::parse`] is strict IEC 61131-3, as a standard compiler reads
+//! it; it refuses what TwinCAT and CODESYS let pass: an `END_IF` or
+//! `END_STRUCT` without its `;`, a function that reads a global, an
+//! anonymous `ARRAY` type outside a `TYPE`, an untyped literal in the code
+//! (array indices excepted), and a line longer than [`MAX_LINE`].
+//! [`Program::parse_lenient`] lets those pass, so that a test can show each
+//! rule is what refuses its construct.
 
 use std::collections::HashMap;
+
+/// The longest line strict mode accepts.
+pub const MAX_LINE: usize = 200;
 
 #[derive(Clone, Debug, PartialEq)]
 enum Tok {
     Ident(String),
-    Num(f64, bool), // value, written as an integer
+    Num(f64, Lit),
     Sym(&'static str),
 }
 
-fn lex(text: &str) -> Result<Vec<Tok>, String> {
+/// How a number is written.
+#[derive(Clone, Debug, PartialEq)]
+enum Lit {
+    /// Digits only: `3`.
+    Int,
+    /// With a point: `0.5`.
+    Real,
+    /// With its type: `LREAL#0.5`, `INT#3`.
+    Typed,
+}
+
+/// The tokens of `text`, each with its line (from 1).
+fn lex(text: &str) -> Result<Vec<(Tok, usize)>, String> {
     let c: Vec<char> = text.chars().collect();
     let (mut i, mut out) = (0, Vec::new());
-    const SYMS: [&str; 20] =
-        [":=", "<=", ">=", "<>", "..", "(", ")", "[", "]", ";", ":", ",", ".", "+", "-", "*", "/", "<", ">", "="];
+    let mut line = 1;
+    const SYMS: [&str; 21] =
+        [":=", "=>", "<=", ">=", "<>", "..", "(", ")", "[", "]", ";", ":", ",", ".", "+", "-", "*", "/", "<", ">", "="];
     while i < c.len() {
         if c[i].is_whitespace() {
+            line += usize::from(c[i] == '\n');
             i += 1;
         } else if c[i] == '(' && c.get(i + 1) == Some(&'*') {
             let end = (i + 2..c.len() - 1).find(|&j| c[j] == '*' && c[j + 1] == ')').ok_or("unterminated comment")?;
+            line += c[i..end].iter().filter(|&&ch| ch == '\n').count();
             i = end + 2;
         } else if c[i].is_ascii_alphabetic() || c[i] == '_' {
             let s = i;
             while i < c.len() && (c[i].is_ascii_alphanumeric() || c[i] == '_') {
                 i += 1;
             }
-            out.push(Tok::Ident(c[s..i].iter().collect::<String>().to_uppercase()));
+            let name = c[s..i].iter().collect::<String>().to_uppercase();
+            if c.get(i) == Some(&'#') {
+                // A typed literal: the type, '#', an optional sign, the number.
+                if !matches!(name.as_str(), "LREAL" | "REAL" | "INT") {
+                    return Err(format!("line {line}: the typed literal {name}#"));
+                }
+                i += 1;
+                let negative = c.get(i) == Some(&'-');
+                if matches!(c.get(i), Some('-') | Some('+')) {
+                    i += 1;
+                }
+                let (v, kind, next) = number(&c, i)?;
+                if (name == "INT") != (kind == Lit::Int) {
+                    return Err(format!("line {line}: {name}# with the number {v}"));
+                }
+                i = next;
+                out.push((Tok::Num(if negative { -v } else { v }, Lit::Typed), line));
+            } else {
+                out.push((Tok::Ident(name), line));
+            }
         } else if c[i].is_ascii_digit() {
-            let s = i;
-            while i < c.len() && c[i].is_ascii_digit() {
-                i += 1;
-            }
-            let mut integer = true;
-            if c.get(i) == Some(&'.') && c.get(i + 1).is_some_and(|d| d.is_ascii_digit()) {
-                integer = false;
-                i += 1;
-                while i < c.len() && c[i].is_ascii_digit() {
-                    i += 1;
-                }
-                if c.get(i) == Some(&'E') {
-                    i += 1;
-                    if matches!(c.get(i), Some('-') | Some('+')) {
-                        i += 1;
-                    }
-                    while i < c.len() && c[i].is_ascii_digit() {
-                        i += 1;
-                    }
-                }
-            }
-            let t: String = c[s..i].iter().collect();
-            out.push(Tok::Num(t.parse().map_err(|_| format!("bad number {t}"))?, integer));
+            let (v, kind, next) = number(&c, i)?;
+            i = next;
+            out.push((Tok::Num(v, kind), line));
         } else {
             let rest: String = c[i..(i + 2).min(c.len())].iter().collect();
             let sym = SYMS.iter().find(|s| rest.starts_with(**s)).ok_or(format!("unexpected character {:?}", c[i]))?;
-            out.push(Tok::Sym(sym));
+            out.push((Tok::Sym(sym), line));
             i += sym.len();
         }
     }
     Ok(out)
+}
+
+/// The number at `c[i..]`: its value, how it is written, and where it ends.
+fn number(c: &[char], mut i: usize) -> Result<(f64, Lit, usize), String> {
+    let s = i;
+    while i < c.len() && c[i].is_ascii_digit() {
+        i += 1;
+    }
+    let mut integer = true;
+    if c.get(i) == Some(&'.') && c.get(i + 1).is_some_and(|d| d.is_ascii_digit()) {
+        integer = false;
+        i += 1;
+        while i < c.len() && c[i].is_ascii_digit() {
+            i += 1;
+        }
+        if c.get(i) == Some(&'E') {
+            i += 1;
+            if matches!(c.get(i), Some('-') | Some('+')) {
+                i += 1;
+            }
+            while i < c.len() && c[i].is_ascii_digit() {
+                i += 1;
+            }
+        }
+    }
+    let t: String = c[s..i].iter().collect();
+    let v = t.parse().map_err(|_| format!("bad number {t}"))?;
+    Ok((v, if integer { Lit::Int } else { Lit::Real }, i))
 }
 
 /// A value.
@@ -100,10 +155,19 @@ enum Ex {
     Index(Box<Ex>, Box<Ex>),
     Field(Box<Ex>, String),
     /// The function, and its arguments with their names in a formal call.
-    Call(String, Vec<(Option<String>, Ex)>),
+    Call(String, Vec<Arg>),
     Neg(Box<Ex>),
     Not(Box<Ex>),
     Bin(&'static str, Box<Ex>, Box<Ex>),
+}
+
+/// One argument of a call: `value`, `name := value` or `name => place`.
+#[derive(Clone, Debug)]
+struct Arg {
+    name: Option<String>,
+    /// `=>`: an output, and `value` the place it is written to.
+    output: bool,
+    value: Ex,
 }
 
 #[derive(Clone, Debug)]
@@ -112,11 +176,22 @@ enum St {
     If(Vec<(Ex, Vec<St>)>, Vec<St>),
 }
 
+/// How a function's parameter is passed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Pass {
+    /// `VAR_INPUT`: by value, zero when a formal call leaves it out.
+    Input,
+    /// `VAR_IN_OUT`: by reference, always given.
+    InOut,
+    /// `VAR_OUTPUT`: zero at the start of every call, bound with `=>` or left out.
+    Output,
+}
+
 #[derive(Clone, Debug)]
 struct Function {
     params: Vec<(String, Ty)>,
-    /// Per parameter, whether it is `VAR_IN_OUT` (passed by reference).
-    in_out: Vec<bool>,
+    /// Per parameter, how it is passed.
+    pass: Vec<Pass>,
     locals: Vec<(String, Ty)>,
     body: Vec<St>,
 }
@@ -125,6 +200,8 @@ struct Function {
 #[derive(Debug, Default)]
 pub struct Program {
     types: HashMap<String, Vec<(String, Ty)>>,
+    /// The named array types, by name: their length.
+    arrays: HashMap<String, usize>,
     constants: HashMap<String, f64>,
     functions: HashMap<String, Function>,
     /// The files declare `REAL`: every result is rounded to `f32`.
@@ -132,18 +209,26 @@ pub struct Program {
 }
 
 struct Parser {
-    t: Vec<Tok>,
+    t: Vec<(Tok, usize)>,
     i: usize,
     /// A `REAL` was declared.
     single: bool,
+    /// Strict IEC 61131-3 (see the module's comment).
+    strict: bool,
+    /// Inside an array index, where an untyped integer is the rule.
+    in_index: usize,
 }
 
 impl Parser {
     fn peek(&self) -> Option<&Tok> {
-        self.t.get(self.i)
+        self.t.get(self.i).map(|t| &t.0)
+    }
+    /// The line of the current token (of the last, at the end).
+    fn line(&self) -> usize {
+        self.t.get(self.i.min(self.t.len().saturating_sub(1))).map_or(0, |t| t.1)
     }
     fn next(&mut self) -> Result<Tok, String> {
-        let t = self.t.get(self.i).cloned().ok_or("unexpected end of file")?;
+        let t = self.peek().cloned().ok_or("unexpected end of file")?;
         self.i += 1;
         Ok(t)
     }
@@ -155,19 +240,29 @@ impl Parser {
             self.i += 1;
             Ok(())
         } else {
-            Err(format!("expected {kw}, found {:?} (token {})", self.peek(), self.i))
+            Err(format!("line {}: expected {kw}, found {:?}", self.line(), self.peek()))
         }
+    }
+    /// The `;` after `END_IF` or `END_STRUCT`: the grammar's, which strict
+    /// mode requires and TwinCAT lets go.
+    fn end_semicolon(&mut self, what: &str) -> Result<(), String> {
+        if self.is(";") {
+            self.i += 1;
+        } else if self.strict {
+            return Err(format!("line {}: {what} without its ';' (strict IEC 61131-3)", self.t[self.i - 1].1));
+        }
+        Ok(())
     }
     fn ident(&mut self) -> Result<String, String> {
         match self.next()? {
             Tok::Ident(s) => Ok(s),
-            t => Err(format!("expected a name, found {t:?}")),
+            t => Err(format!("line {}: expected a name, found {t:?}", self.line())),
         }
     }
     fn int(&mut self) -> Result<usize, String> {
         match self.next()? {
-            Tok::Num(v, true) => Ok(v as usize),
-            t => Err(format!("expected an integer, found {t:?}")),
+            Tok::Num(v, Lit::Int) => Ok(v as usize),
+            t => Err(format!("line {}: expected an integer, found {t:?}", self.line())),
         }
     }
     fn ty(&mut self) -> Result<Ty, String> {
@@ -185,6 +280,7 @@ impl Parser {
                 self.expect("]")?;
                 self.expect("OF")?;
                 let elem = self.ident()?;
+                self.single |= elem == "REAL";
                 if lo != 0 || !(elem == "LREAL" || elem == "REAL") {
                     return Err("only ARRAY[0..n] OF LREAL/REAL".into());
                 }
@@ -193,9 +289,10 @@ impl Parser {
             _ => Ty::Named(name),
         })
     }
-    /// `a, b : T;` declarations up to END_VAR.
-    fn decls(&mut self, out: &mut Vec<(String, Ty)>) -> Result<(), String> {
+    /// `a, b : T;` declarations up to END_VAR, of `function`.
+    fn decls(&mut self, function: &str, out: &mut Vec<(String, Ty)>) -> Result<(), String> {
         while !self.is("END_VAR") {
+            let line = self.line();
             let mut names = vec![self.ident()?];
             while self.is(",") {
                 self.i += 1;
@@ -203,6 +300,15 @@ impl Parser {
             }
             self.expect(":")?;
             let ty = self.ty()?;
+            if self.strict && matches!(ty, Ty::Array(_)) {
+                // Two anonymous ARRAY declarations are two types: what one
+                // function passes another must be one named type.
+                return Err(format!(
+                    "line {line}: {function} declares {} with an anonymous ARRAY type (strict IEC 61131-3 passes \
+                     named types)",
+                    names.join(", ")
+                ));
+            }
             self.expect(";")?;
             out.extend(names.into_iter().map(|n| (n, ty.clone())));
         }
@@ -232,7 +338,7 @@ impl Parser {
                     }
                 }
                 self.expect("END_IF")?;
-                self.expect(";").ok();
+                self.end_semicolon("END_IF")?;
                 v.push(St::If(arms, other));
             } else {
                 let lhs = self.postfix()?;
@@ -272,8 +378,16 @@ impl Parser {
         self.postfix()
     }
     fn postfix(&mut self) -> Result<Ex, String> {
+        let line = self.line();
         let mut e = match self.next()? {
-            Tok::Num(v, _) => Ex::Num(v),
+            Tok::Num(v, kind) => {
+                if self.strict && kind != Lit::Typed && self.in_index == 0 {
+                    return Err(format!(
+                        "line {line}: the untyped literal {v} (strict IEC 61131-3: LREAL#, REAL#, INT#)"
+                    ));
+                }
+                Ex::Num(v)
+            }
             Tok::Sym("(") => {
                 let e = self.expr()?;
                 self.expect(")")?;
@@ -285,15 +399,16 @@ impl Parser {
                 self.i += 1;
                 let mut args = Vec::new();
                 while !self.is(")") {
-                    let name = match (self.t.get(self.i), self.t.get(self.i + 1)) {
-                        (Some(Tok::Ident(n)), Some(Tok::Sym(":="))) => {
-                            let n = n.clone();
+                    let (name, output) = match (self.t.get(self.i), self.t.get(self.i + 1)) {
+                        (Some((Tok::Ident(n), _)), Some((Tok::Sym(sym @ (":=" | "=>")), _))) => {
+                            let named = (Some(n.clone()), *sym == "=>");
                             self.i += 2;
-                            Some(n)
+                            named
                         }
-                        _ => None,
+                        _ => (None, false),
                     };
-                    args.push((name, self.expr()?));
+                    let value = if output { self.postfix()? } else { self.expr()? };
+                    args.push(Arg { name, output, value });
                     if self.is(",") {
                         self.i += 1;
                     }
@@ -302,12 +417,14 @@ impl Parser {
                 Ex::Call(s, args)
             }
             Tok::Ident(s) => Ex::Var(s),
-            t => return Err(format!("unexpected {t:?} in an expression (token {})", self.i)),
+            t => return Err(format!("line {line}: unexpected {t:?} in an expression")),
         };
         loop {
             if self.is("[") {
                 self.i += 1;
+                self.in_index += 1;
                 let ix = self.expr()?;
+                self.in_index -= 1;
                 self.expect("]")?;
                 e = Ex::Index(Box::new(e), Box::new(ix));
             } else if self.is(".") {
@@ -320,17 +437,70 @@ impl Parser {
     }
 }
 
+/// The variables `body` reads or writes, by name (not the functions it calls).
+fn names(body: &[St], out: &mut Vec<String>) {
+    fn ex(e: &Ex, out: &mut Vec<String>) {
+        match e {
+            Ex::Var(n) => out.push(n.clone()),
+            Ex::Index(a, b) | Ex::Bin(_, a, b) => {
+                ex(a, out);
+                ex(b, out);
+            }
+            Ex::Field(a, _) | Ex::Neg(a) | Ex::Not(a) => ex(a, out),
+            Ex::Call(_, args) => args.iter().for_each(|a| ex(&a.value, out)),
+            Ex::Num(_) | Ex::Bool(_) => {}
+        }
+    }
+    for s in body {
+        match s {
+            St::Assign(a, b) => {
+                ex(a, out);
+                ex(b, out);
+            }
+            St::If(arms, other) => {
+                for (c, b) in arms {
+                    ex(c, out);
+                    names(b, out);
+                }
+                names(other, out);
+            }
+        }
+    }
+}
+
 impl Program {
-    /// Parses the files' texts, in order.
+    /// Parses the files' texts, in order, as strict IEC 61131-3.
     pub fn parse(texts: &[&str]) -> Result<Program, String> {
+        Self::parse_as(texts, true)
+    }
+
+    /// Parses the files' texts, in order, with what TwinCAT and CODESYS let
+    /// pass and strict IEC 61131-3 does not.
+    pub fn parse_lenient(texts: &[&str]) -> Result<Program, String> {
+        Self::parse_as(texts, false)
+    }
+
+    fn parse_as(texts: &[&str], strict: bool) -> Result<Program, String> {
         let mut prog = Program::default();
         for text in texts {
-            let mut p = Parser { t: lex(text)?, i: 0, single: false };
+            if strict {
+                if let Some((n, l)) = text.lines().enumerate().find(|(_, l)| l.chars().count() > MAX_LINE) {
+                    return Err(format!("line {}: {} characters, more than {MAX_LINE}", n + 1, l.chars().count()));
+                }
+            }
+            let mut p = Parser { t: lex(text)?, i: 0, single: false, strict, in_index: 0 };
             while p.peek().is_some() {
                 if p.is("TYPE") {
                     p.i += 1;
                     let name = p.ident()?;
                     p.expect(":")?;
+                    if p.is("ARRAY") {
+                        let Ty::Array(n) = p.ty()? else { return Err(format!("the type {name}")) };
+                        p.expect(";")?;
+                        p.expect("END_TYPE")?;
+                        prog.arrays.insert(name, n);
+                        continue;
+                    }
                     p.expect("STRUCT")?;
                     let mut fields = Vec::new();
                     while !p.is("END_STRUCT") {
@@ -341,6 +511,7 @@ impl Program {
                         fields.push((f, ty));
                     }
                     p.expect("END_STRUCT")?;
+                    p.end_semicolon("END_STRUCT")?;
                     p.expect("END_TYPE")?;
                     prog.types.insert(name, fields);
                 } else if p.is("VAR_GLOBAL") {
@@ -362,28 +533,47 @@ impl Program {
                     p.expect(":")?;
                     let ret = p.ty()?;
                     let (mut params, mut locals) = (Vec::new(), vec![(name.clone(), ret)]);
-                    let mut in_out = Vec::new();
+                    let mut pass = Vec::new();
                     loop {
-                        if p.is("VAR_INPUT") || p.is("VAR_IN_OUT") {
-                            let by_reference = p.is("VAR_IN_OUT");
+                        let kind = match p.peek() {
+                            Some(Tok::Ident(k)) if k == "VAR_INPUT" => Some(Pass::Input),
+                            Some(Tok::Ident(k)) if k == "VAR_IN_OUT" => Some(Pass::InOut),
+                            Some(Tok::Ident(k)) if k == "VAR_OUTPUT" => Some(Pass::Output),
+                            _ => None,
+                        };
+                        if let Some(kind) = kind {
                             p.i += 1;
-                            p.decls(&mut params)?;
-                            in_out.resize(params.len(), by_reference);
+                            p.decls(&name, &mut params)?;
+                            pass.resize(params.len(), kind);
                         } else if p.is("VAR") {
                             p.i += 1;
-                            p.decls(&mut locals)?;
+                            p.decls(&name, &mut locals)?;
                         } else {
                             break;
                         }
                     }
                     let body = p.statements(&["END_FUNCTION"])?;
                     p.expect("END_FUNCTION")?;
-                    prog.functions.insert(name, Function { params, in_out, locals, body });
+                    prog.functions.insert(name, Function { params, pass, locals, body });
                 } else {
-                    return Err(format!("unexpected {:?} at the top level", p.peek()));
+                    return Err(format!("line {}: unexpected {:?} at the top level", p.line(), p.peek()));
                 }
             }
             prog.single |= p.single;
+        }
+        if strict {
+            // A function reads only its own variables: IEC 61131-3 gives
+            // functions no access to globals.
+            let mut sorted: Vec<_> = prog.functions.iter().collect();
+            sorted.sort_by_key(|f| f.0);
+            for (name, f) in sorted {
+                let mut used = Vec::new();
+                names(&f.body, &mut used);
+                let own = |n: &String| f.params.iter().chain(&f.locals).any(|v| &v.0 == n);
+                if let Some(global) = used.iter().find(|n| !own(n) && prog.constants.contains_key(*n)) {
+                    return Err(format!("FUNCTION {name} reads the global {global} (strict IEC 61131-3)"));
+                }
+            }
         }
         Ok(prog)
     }
@@ -403,6 +593,7 @@ impl Program {
             Ty::Real | Ty::Int => Value::Real(0.0),
             Ty::Bool => Value::Bool(false),
             Ty::Array(n) => Value::Array(vec![0.0; *n]),
+            Ty::Named(n) if self.arrays.contains_key(n) => Value::Array(vec![0.0; self.arrays[n]]),
             Ty::Named(n) => {
                 let fields = self.types.get(n).ok_or(format!("unknown type {n}"))?;
                 Value::Struct(
@@ -423,31 +614,37 @@ impl Program {
         Ok(v)
     }
 
-    /// Calls `name` with `args` (positionally: inputs, then in-outs) and
-    /// returns its result and the arguments' values after the call.
+    /// Calls `name` with `args` (positionally: its inputs, then its
+    /// in-outs) and returns its result and every parameter's value after
+    /// the call, outputs included, in the order of their declarations.
     pub fn call(&self, name: &str, args: Vec<Value>) -> Result<(Value, Vec<Value>), String> {
         let f = self.functions.get(&name.to_uppercase()).ok_or(format!("no function {name}"))?;
-        if args.len() != f.params.len() {
-            return Err(format!("{name} takes {} arguments, given {}", f.params.len(), args.len()));
+        let given: Vec<&String> =
+            f.params.iter().zip(&f.pass).filter(|p| *p.1 != Pass::Output).map(|p| &p.0 .0).collect();
+        if args.len() != given.len() {
+            return Err(format!("{name} takes {} arguments, given {}", given.len(), args.len()));
         }
-        self.invoke(name, f, f.params.iter().map(|p| p.0.clone()).zip(args).collect())
+        self.invoke(name, f, given.into_iter().cloned().zip(args).collect())
     }
 
     /// Runs `f` with the named arguments `args` (every `VAR_IN_OUT` one
-    /// given; a missing input is zero, or `FALSE`).
+    /// given, no output; a missing input is zero, or `FALSE`, and every
+    /// output starts at zero).
     fn invoke(&self, name: &str, f: &Function, args: Vec<(String, Value)>) -> Result<(Value, Vec<Value>), String> {
         let mut vars: HashMap<String, Value> = HashMap::new();
         for (n, a) in args {
-            if !f.params.iter().any(|p| p.0 == n) {
-                return Err(format!("{name} has no parameter {n}"));
+            match f.params.iter().position(|p| p.0 == n) {
+                None => return Err(format!("{name} has no parameter {n}")),
+                Some(i) if f.pass[i] == Pass::Output => return Err(format!("{name}: the output {n} given with :=")),
+                Some(_) => {}
             }
             if vars.insert(n.clone(), a).is_some() {
                 return Err(format!("{name}: {n} given twice"));
             }
         }
-        for ((n, t), by_reference) in f.params.iter().zip(&f.in_out) {
+        for ((n, t), pass) in f.params.iter().zip(&f.pass) {
             if !vars.contains_key(n) {
-                if *by_reference {
+                if *pass == Pass::InOut {
                     return Err(format!("{name}: the VAR_IN_OUT {n} is not given"));
                 }
                 vars.insert(n.clone(), self.zero(t)?);
@@ -464,18 +661,22 @@ impl Program {
     fn run(&self, body: &[St], vars: &mut HashMap<String, Value>) -> Result<(), String> {
         for s in body {
             match s {
-                St::Assign(lhs, Ex::Call(name, args)) if args.iter().any(|a| a.0.is_some()) => {
+                St::Assign(lhs, Ex::Call(name, args)) if args.iter().any(|a| a.name.is_some()) => {
                     let f = self.functions.get(name).ok_or(format!("no function {name}"))?;
                     let mut given = Vec::new();
-                    for (n, e) in args {
-                        let n = n.clone().ok_or(format!("{name}: a formal call with a positional argument"))?;
-                        given.push((n, self.eval(e, vars)?));
+                    for a in args.iter().filter(|a| !a.output) {
+                        let n = a.name.clone().ok_or(format!("{name}: a formal call with a positional argument"))?;
+                        given.push((n, self.eval(&a.value, vars)?));
                     }
                     let (ret, after) = self.invoke(name, f, given)?;
-                    // The VAR_IN_OUT arguments, passed by reference, keep what the call wrote.
-                    for (((p, _), by_reference), value) in f.params.iter().zip(&f.in_out).zip(after) {
-                        if let (true, Some((_, e))) = (by_reference, args.iter().find(|a| a.0.as_ref() == Some(p))) {
-                            *self.place(e, vars)? = value;
+                    // The VAR_IN_OUT arguments, passed by reference, keep
+                    // what the call wrote; the outputs bound with => are copied out.
+                    for (((p, _), pass), value) in f.params.iter().zip(&f.pass).zip(after) {
+                        let Some(a) = args.iter().find(|a| a.name.as_ref() == Some(p)) else { continue };
+                        match (pass, a.output) {
+                            (Pass::InOut, false) | (Pass::Output, true) => *self.place(&a.value, vars)? = value,
+                            (Pass::Input, false) => {}
+                            _ => return Err(format!("{name}: {p} bound with the wrong one of := and =>")),
                         }
                     }
                     *self.place(lhs, vars)? = ret;
@@ -612,7 +813,9 @@ impl Program {
                     _ => None,
                 };
                 if let Some(g) = builtin {
-                    let [(None, a)] = args.as_slice() else { return Err(format!("{f} takes one argument")) };
+                    let [Arg { name: None, value: a, .. }] = args.as_slice() else {
+                        return Err(format!("{f} takes one argument"));
+                    };
                     let v = real(self.eval(a, vars)?)?;
                     // Outside the function's domain: the invalid operation a
                     // PLC with traps on stops at.
@@ -627,10 +830,10 @@ impl Program {
                     }
                     return Ok(Value::Real(self.round(g(v))));
                 }
-                if args.iter().any(|a| a.0.is_some()) {
+                if args.iter().any(|a| a.name.is_some()) {
                     return Err(format!("a formal call of {f} inside an expression"));
                 }
-                let values = args.iter().map(|a| self.eval(&a.1, vars)).collect::<Result<Vec<_>, _>>()?;
+                let values = args.iter().map(|a| self.eval(&a.value, vars)).collect::<Result<Vec<_>, _>>()?;
                 self.call(f, values)?.0
             }
         })

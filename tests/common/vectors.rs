@@ -1,4 +1,4 @@
-//! The reference vectors of `shared/reference/vectors.json` (Pinocchio).
+//! The reference vectors of `tests/data/reference_vectors.json` (Pinocchio).
 
 use delta_runtime::{MixedState, Params};
 use serde_json::Value;
@@ -51,9 +51,9 @@ fn params(v: &Value) -> Params {
     }
 }
 
-/// The path of the file (beside the checkout, as CI lays it out).
+/// The path of the file, in the repository's test data.
 pub fn path() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/reference/vectors.json")
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/reference_vectors.json")
 }
 
 /// Every entry of the file.

@@ -572,8 +572,10 @@ impl Backend for CBackend {
             Relation::Below(a, b) => format!("(p->{a} < p->{b})"),
             Relation::AtMost(a, b) => format!("(p->{a} <= p->{b})"),
         }));
-        let statuses =
-            Status::C_CODES.iter().map(|&(name, value, comment)| StatusCtx { name, value, comment }).collect();
+        let statuses = Status::ALL
+            .into_iter()
+            .map(|s| StatusCtx { name: s.c_name(), value: s.code(), comment: s.code_comment() })
+            .collect();
         let fields = PARAMS.iter().map(|p| p.name).collect();
         let one = if self.float == Float::F32 { "1.0f" } else { "1.0" };
         let trig_kernel = match self.trig {

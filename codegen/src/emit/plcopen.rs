@@ -1,7 +1,8 @@
 //! The Structured Text program as a PLCopen XML project (TC6 XML, version
-//! 2.01), the exchange format CODESYS and TwinCAT import: each `TYPE` a
-//! `dataType`, each `FUNCTION` a `pou` whose body is its ST text, and the
-//! status constants a constant `globalVars` list of one configuration.
+//! 2.01), the exchange format CODESYS and TwinCAT import: each `TYPE` (a
+//! struct or a named array) a `dataType`, each `FUNCTION` a `pou` whose body
+//! is its ST text, and the status constants a constant `globalVars` list of
+//! one configuration.
 //!
 //! It is built from the ST backend's files, which it reads back with a
 //! reader of exactly the declarations that backend writes (anything else is
@@ -22,9 +23,27 @@ struct Var {
 
 #[derive(Debug)]
 enum Unit {
-    Struct { name: String, doc: String, fields: Vec<Var> },
-    Constants { vars: Vec<Var> },
-    Function { name: String, doc: String, ret: String, blocks: Vec<(String, Vec<Var>)>, body: String },
+    Struct {
+        name: String,
+        doc: String,
+        fields: Vec<Var>,
+    },
+    /// A named array type: its name, comment and type as written in ST.
+    Array {
+        name: String,
+        doc: String,
+        ty: String,
+    },
+    Constants {
+        vars: Vec<Var>,
+    },
+    Function {
+        name: String,
+        doc: String,
+        ret: String,
+        blocks: Vec<(String, Vec<Var>)>,
+        body: String,
+    },
 }
 
 /// The declarations of one `VAR...`/`STRUCT` block's lines,
@@ -65,6 +84,12 @@ fn units(text: &str) -> Result<Vec<Unit>, String> {
             }
             let inner = text.trim().trim_start_matches("(*").trim_end_matches("*)");
             doc = inner.lines().map(str::trim).collect::<Vec<_>>().join("\n").trim().to_string();
+        } else if let Some((name, ty)) = line.strip_prefix("TYPE ").and_then(|r| r.split_once(" : ")) {
+            let ty = ty.strip_suffix(';').ok_or_else(|| unexpected(line))?.to_string();
+            if lines.next() != Some("END_TYPE") {
+                return Err(format!("PLCopen export: {name} has no END_TYPE"));
+            }
+            out.push(Unit::Array { name: name.to_string(), doc: std::mem::take(&mut doc), ty });
         } else if let Some(rest) = line.strip_prefix("TYPE ") {
             let name = rest.strip_suffix(" :").ok_or_else(|| unexpected(line))?.to_string();
             if lines.next() != Some("STRUCT") {
@@ -72,7 +97,7 @@ fn units(text: &str) -> Result<Vec<Unit>, String> {
             }
             let mut fields = Vec::new();
             for l in lines.by_ref() {
-                if l == "END_STRUCT" {
+                if l == "END_STRUCT;" {
                     break;
                 }
                 fields.extend(var_line(l)?);
@@ -95,7 +120,7 @@ fn units(text: &str) -> Result<Vec<Unit>, String> {
             let (name, ret) = rest.split_once(" : ").ok_or_else(|| unexpected(line))?;
             let mut blocks = Vec::new();
             while let Some(&kind) = lines.peek() {
-                if !matches!(kind, "VAR_INPUT" | "VAR_IN_OUT" | "VAR") {
+                if !matches!(kind, "VAR_INPUT" | "VAR_IN_OUT" | "VAR_OUTPUT" | "VAR") {
                     break;
                 }
                 lines.next();
@@ -181,6 +206,11 @@ pub(crate) fn project(files: &[File], name: &str) -> Result<File, String> {
                     types += "          </struct>\n        </baseType>\n";
                     types += &format!("        <documentation>{}</documentation>\n      </dataType>\n", xhtml(&doc));
                 }
+                Unit::Array { name, doc, ty } => {
+                    types +=
+                        &format!("      <dataType name=\"{name}\">\n        <baseType>{}</baseType>\n", xml_type(&ty)?);
+                    types += &format!("        <documentation>{}</documentation>\n      </dataType>\n", xhtml(&doc));
+                }
                 Unit::Constants { vars } => {
                     for v in &vars {
                         constants += &variable(v, "          ")?;
@@ -193,6 +223,7 @@ pub(crate) fn project(files: &[File], name: &str) -> Result<File, String> {
                         let tag = match kind.as_str() {
                             "VAR_INPUT" => "inputVars",
                             "VAR_IN_OUT" => "inOutVars",
+                            "VAR_OUTPUT" => "outputVars",
                             _ => "localVars",
                         };
                         pous += &format!("          <{tag}>\n");

@@ -244,13 +244,15 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
             };
             (0..3usize).map(move |i| {
                 let i = Literal::usize_unsuffixed(i);
-                quote! { #place[#i].abs() <= bound }
+                quote! { (#place[#i].abs() <= bound) }
             })
         })
         .collect();
+    // `&`, not `&&`: every comparison is evaluated, without a branch of
+    // its own, and one branch tests them all (the inputs are plain loads).
     let prologue = quote! {
         let bound = T::from_f64(#bound);
-        if !(#(#within)&&*) {
+        if !(#(#within)&*) {
             return Err(Error::InvalidInput);
         }
     };

@@ -1,4 +1,4 @@
-//! The geometry shared by every model (MODEL.md section 1), in the DSL.
+//! The geometry shared by every model (docs/model.md section 1), in the DSL.
 
 use super::Symbols;
 use crate::dsl::{Expr, Vec3};
@@ -31,9 +31,9 @@ pub fn elbow<'c>(s: &Symbols<'c>, i: usize) -> Vec3<'c> {
     Vec3::new(rho * er.x, rho * er.y, -(l1 * s.th[i].sin()))
 }
 
-/// The constraints of MODEL.md section 1, written as
+/// The constraints of docs/model.md section 1, written as
 /// `F_i / 2 = (|x - j'_i|^2 - l2^2) / 2`. A constant factor on a constraint
-/// only rescales its multiplier (the torques do not depend on it, MODEL.md
+/// only rescales its multiplier (the torques do not depend on it, docs/model.md
 /// section 6); the half makes `dF_i/dx = x - j'_i` exactly, so the Jacobian
 /// carries no factor 2 into the solve.
 pub fn constraints<'c>(s: &Symbols<'c>) -> [Expr<'c>; 3] {

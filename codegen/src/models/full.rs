@@ -1,4 +1,4 @@
-//! M_f (MODEL.md section 4, first block), written as physics: the passive
+//! M_f (docs/model.md section 4, first block), written as physics: the passive
 //! link of each arm is described by its centre of mass `p_i` and direction
 //! `u_i`, and their velocities are the time derivatives of those positions.
 //! No simplification is written by hand: finding it is the optimiser's job.

@@ -1,4 +1,4 @@
-//! Inverse and forward kinematics in the DSL (MODEL.md section 1), written
+//! Inverse and forward kinematics in the DSL (docs/model.md section 1), written
 //! so that the straight-line code needs no branch and no trigonometric call:
 //! the torques need only `sin th_i` and `cos th_i`, which inverse kinematics
 //! gives algebraically.

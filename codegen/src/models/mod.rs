@@ -1,4 +1,4 @@
-//! The three models of MODEL.md, each a Lagrangian written as physics in the
+//! The three models of docs/model.md, each a Lagrangian written as physics in the
 //! DSL (positions, velocities as time derivatives of positions, energies),
 //! and the constrained inverse dynamics derived from it.
 //!
@@ -24,16 +24,16 @@ use std::fmt;
 /// Which model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Model {
-    /// M_s, the simplified model (MODEL.md section 3).
+    /// M_s, the simplified model (docs/model.md section 3).
     Simplified,
-    /// M_f, the full model (MODEL.md section 4).
+    /// M_f, the full model (docs/model.md section 4).
     Full,
-    /// M_fp, the paper-form variant (MODEL.md section 5).
+    /// M_fp, the paper-form variant (docs/model.md section 5).
     PaperForm,
 }
 
 impl Model {
-    /// All three, in MODEL.md order.
+    /// All three, in docs/model.md order.
     pub const ALL: [Model; 3] = [Model::Simplified, Model::Full, Model::PaperForm];
 
     /// The short name used on the command line and in file names: `s`, `f`, `fp`.
@@ -61,7 +61,7 @@ impl fmt::Display for Model {
     }
 }
 
-/// Parameter names, in MODEL.md section 2 order (see [`crate::signature::PARAMS`]).
+/// Parameter names, in docs/model.md section 2 order (see [`crate::signature::PARAMS`]).
 pub const PARAMS: [&str; sig::PARAMS.len()] = {
     let mut names = [""; sig::PARAMS.len()];
     let mut k = 0;
@@ -89,7 +89,7 @@ pub(crate) struct Symbols<'c> {
 }
 
 impl<'c> Symbols<'c> {
-    /// A parameter by its MODEL.md name.
+    /// A parameter by its docs/model.md name.
     pub fn p(&self, name: &str) -> Expr<'c> {
         debug_assert!(PARAMS.contains(&name), "unknown parameter {name}");
         self.ctx.param(name)
@@ -261,7 +261,7 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
     let mut map: HashMap<Id, Id> = HashMap::new();
     let (eq, phi_x, scaled) = match signature.form {
         Form::Mixed => {
-            // The check residuals F_i = |x - j'_i|^2 - l2^2 (MODEL.md's
+            // The check residuals F_i = |x - j'_i|^2 - l2^2 (docs/model.md's
             // scale), through the Jacobian so that they share its entries:
             // with the constraints halved, dF_i/dx = x - j'_i identically.
             for i in 0..3 {

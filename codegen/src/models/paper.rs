@@ -1,4 +1,4 @@
-//! M_fp (MODEL.md section 5): M_f with the passive kinetic term of the
+//! M_fp (docs/model.md section 5): M_f with the passive kinetic term of the
 //! paper's Eq. (9), written with the passive angles of each arm:
 //!
 //! ```text
@@ -12,7 +12,7 @@
 //! # The rotational term on the constraint manifold
 //!
 //! The torques depend on the Lagrangian only through its values on the
-//! tangent bundle of the constraint manifold (MODEL.md section 6): positions
+//! tangent bundle of the constraint manifold (docs/model.md section 6): positions
 //! with `|d_i| = l2` (`d_i = x - j'_i`, so `|u_i| = 1`) and velocities with
 //! `d_i . ddot_i = 0`. There the angles' rates have a rational form, which is
 //! what the optimiser cannot reach from `asin` and `atan2` (their derivatives

@@ -1,4 +1,4 @@
-//! M_s (MODEL.md section 3): the active link a homogeneous rod (A1), the
+//! M_s (docs/model.md section 3): the active link a homogeneous rod (A1), the
 //! passive link two point masses m2/2 at the elbow and at the platform (A2).
 //!
 //! ```text

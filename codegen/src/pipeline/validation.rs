@@ -1,5 +1,5 @@
 //! Consistent states for translation validation, computed from the geometry
-//! of MODEL.md section 1 alone (the generator does not depend on the
+//! of docs/model.md section 1 alone (the generator does not depend on the
 //! runtime): a platform position drawn at random, inverse kinematics for the
 //! angles, random platform velocity and acceleration, and the constraint
 //! maps for the joint rates and accelerations.
@@ -9,7 +9,7 @@ use crate::models::{ModelGraph, PARAMS};
 use crate::optimize::Case;
 use crate::signature::GROUPS;
 
-/// The D3-1200 of MODEL.md section 2 in [`PARAMS`] order: the default robot
+/// The D3-1200 of docs/model.md section 2 in [`PARAMS`] order: the default robot
 /// for validation and for folded parameters.
 pub const D3_1200: Robot = [
     0.25,

@@ -159,7 +159,7 @@ const FRICTION_OPS: u64 = 15;
 
 #[test]
 fn optimised_models_meet_their_operation_targets() {
-    // MODEL.md / issue targets for the rigid-body torques: M_s at most 126,
+    // docs/model.md / issue targets for the rigid-body torques: M_s at most 126,
     // M_f at most 194 per evaluation; the joint friction adds its own
     // FRICTION_OPS (a sign per joint among them).
     for (model, target) in [(Model::Simplified, 126), (Model::Full, 194)] {

@@ -1,4 +1,4 @@
-//! M_f, the full model (MODEL.md section 4), hand-derived.
+//! M_f, the full model (docs/model.md section 4), hand-derived.
 //!
 //! Starting from the first block of section 4, with `s = a2/l2`, `k = I2/l2^2`
 //! and the elbow velocity `j'd_i = l1 thd_i w_i`:

@@ -1,8 +1,8 @@
-//! Hand-derived inverse dynamics of M_s and M_f (MODEL.md sections 3, 4 and 6).
+//! Hand-derived inverse dynamics of M_s and M_f (docs/model.md sections 3, 4 and 6).
 //!
 //! # The shared structure
 //!
-//! Both models' Lagrangians have the form (MODEL.md section 4, the identity)
+//! Both models' Lagrangians have the form (docs/model.md section 4, the identity)
 //!
 //! ```text
 //! T = 1/2 m_x |xd|^2 + sum_i [ 1/2 J thd_i^2 + c thd_i (w_i . xd) ]
@@ -64,7 +64,7 @@ use crate::error::Error;
 use crate::real::Real;
 use crate::state::{CartesianState, JointState, MixedState};
 
-/// The three entry points of MODEL.md section 6, with an optional external
+/// The three entry points of docs/model.md section 6, with an optional external
 /// force `h_ext` on the platform (N, base frame). Implemented by the
 /// hand-derived models here and by the generated ones.
 pub trait InverseDynamics<T: Real> {

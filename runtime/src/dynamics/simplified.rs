@@ -1,4 +1,4 @@
-//! M_s, the simplified model (MODEL.md section 3), hand-derived.
+//! M_s, the simplified model (docs/model.md section 3), hand-derived.
 //!
 //! Assumption A1 makes the active link a homogeneous rod about the motor axis
 //! (`1/2 m1 l1^2/3 thd^2`, centre of mass at `l1/2`); A2 splits the passive

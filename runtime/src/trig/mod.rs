@@ -5,7 +5,7 @@
 //!
 //! # Why a bounded range is enough
 //!
-//! Inverse kinematics (MODEL.md section 1) returns each joint angle as an
+//! Inverse kinematics (docs/model.md section 1) returns each joint angle as an
 //! `atan2`, so in (-pi, pi]; the elbow-out branch and the workspace narrow it
 //! further for a real robot (the D3-1200's angles stay within about
 //! [-0.6, 1.9] rad), but the kernel does not rely on that. Its table

@@ -19,10 +19,10 @@ fn main() -> Result<(), delta_runtime::Error> {
     // The folded module: the same constructor, checked against what it was folded for.
     let constant = folded::Full::<f64>::new(&Params::d3_1200())?;
     let fast = constant.tau_cartesian(&set_point)?;
-    println!("{tau:?} {same:?} {paper:?} {fast:?}"); // -4.40220 N m on each motor, MODEL.md's check value
+    println!("{tau:?} {same:?} {paper:?} {fast:?}"); // -4.40220 N m on each motor, docs/model.md's check value
     for t in tau.iter().chain(&same).chain(&paper).chain(&fast) {
         if (t + 4.40220).abs() > 1e-5 {
-            eprintln!("fresh-controller: {t} is not MODEL.md's check torque -4.40220");
+            eprintln!("fresh-controller: {t} is not docs/model.md's check torque -4.40220");
             std::process::exit(1);
         }
     }

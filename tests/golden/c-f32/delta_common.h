@@ -34,7 +34,7 @@
 
 typedef float delta_real; /* float build */
 
-/* Robot parameters, SI units, as in MODEL.md section 2. */
+/* Robot parameters, SI units, as in docs/model.md section 2. */
 typedef struct {
     delta_real r_f;
     delta_real r_e;
@@ -107,7 +107,7 @@ static inline bool delta_bounded3(const delta_real v[3])
 #define DELTA_PARAM_MAX 1000000.0f
 #define DELTA_PARAM_MAX_BITS UINT32_C(0x49742400) /* its bits, as delta_magnitude_bits gives them */
 
-/* Whether p satisfies MODEL.md section 2: finite values, positive lengths and
+/* Whether p satisfies docs/model.md section 2: finite values, positive lengths and
  * masses, non-negative inertias, r_e < r_f, centres of mass on their links. */
 static inline bool delta_params_valid(const delta_params *p)
 {

@@ -174,14 +174,15 @@ impl<T: Real> Full<T> {
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -279,16 +280,16 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -382,10 +383,11 @@ impl<T: Real> Full<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -528,10 +530,11 @@ impl<T: Real> Full<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -682,12 +685,12 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -831,12 +834,12 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -983,10 +986,10 @@ impl<T: Real> Full<T> {
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1146,10 +1149,10 @@ impl<T: Real> Full<T> {
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1317,11 +1320,12 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
-            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1482,11 +1486,12 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
-            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1655,9 +1660,10 @@ impl<T: Real> Full<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound)
+            & (tau[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1861,9 +1867,10 @@ impl<T: Real> Full<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound)
+            & (tau[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2082,11 +2089,11 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound) & (tau[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2292,11 +2299,11 @@ impl<T: Real> Full<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound) & (tau[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2510,7 +2517,7 @@ impl<T: Real> Full<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound) {
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)) {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
@@ -2653,8 +2660,9 @@ impl<T: Real> Full<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound)
+            & (thd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2793,10 +2801,11 @@ impl<T: Real> Full<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -3135,14 +3144,15 @@ impl<T: Real> Full<T> {
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }

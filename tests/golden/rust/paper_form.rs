@@ -216,14 +216,15 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -468,16 +469,16 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -719,10 +720,11 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1050,10 +1052,11 @@ impl<T: Real> PaperForm<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1389,12 +1392,12 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1724,12 +1727,12 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2062,10 +2065,10 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2394,10 +2397,10 @@ impl<T: Real> PaperForm<T> {
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2734,11 +2737,12 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
-            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -3068,11 +3072,12 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
-            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -3410,9 +3415,10 @@ impl<T: Real> PaperForm<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound)
+            & (tau[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -3900,9 +3906,10 @@ impl<T: Real> PaperForm<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound)
+            & (tau[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -4405,11 +4412,11 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound) & (tau[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -4900,11 +4907,11 @@ impl<T: Real> PaperForm<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound) & (tau[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -5403,7 +5410,7 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound) {
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)) {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
@@ -5698,8 +5705,9 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound)
+            & (thd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -5869,10 +5877,11 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -6517,14 +6526,15 @@ impl<T: Real> PaperForm<T> {
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }

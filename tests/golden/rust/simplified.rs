@@ -136,14 +136,15 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -228,16 +229,16 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -318,10 +319,11 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -451,10 +453,11 @@ impl<T: Real> Simplified<T> {
         s: &JointState<T>,
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -592,12 +595,12 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -728,12 +731,12 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound) & (h_ext[0].abs() <= bound)
+            & (h_ext[1].abs() <= bound) & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -867,10 +870,10 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1017,10 +1020,10 @@ impl<T: Real> Simplified<T> {
         s: &CartesianState<T>,
     ) -> Result<([T; 3], JointState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1175,11 +1178,12 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
-            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1327,11 +1331,12 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], JointState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && h_ext[0].abs() <= bound
-            && h_ext[1].abs() <= bound && h_ext[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1487,9 +1492,10 @@ impl<T: Real> Simplified<T> {
         tau: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound)
+            & (tau[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1658,9 +1664,10 @@ impl<T: Real> Simplified<T> {
         tau: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound)
+            & (tau[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -1844,11 +1851,11 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<[T; 3], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound) & (tau[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2018,11 +2025,11 @@ impl<T: Real> Simplified<T> {
         h_ext: &[T; 3],
     ) -> Result<([T; 3], CartesianState<T>), Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound
-            && tau[0].abs() <= bound && tau[1].abs() <= bound && tau[2].abs() <= bound
-            && h_ext[0].abs() <= bound && h_ext[1].abs() <= bound
-            && h_ext[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound) & (thd[2].abs() <= bound)
+            & (tau[0].abs() <= bound) & (tau[1].abs() <= bound) & (tau[2].abs() <= bound)
+            & (h_ext[0].abs() <= bound) & (h_ext[1].abs() <= bound)
+            & (h_ext[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2200,7 +2207,7 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound) {
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)) {
             return Err(Error::InvalidInput);
         }
         let k = &self.k;
@@ -2322,8 +2329,9 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn energy_joint(&self, th: &[T; 3], thd: &[T; 3]) -> Result<[T; 2], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(th[0].abs() <= bound && th[1].abs() <= bound && th[2].abs() <= bound
-            && thd[0].abs() <= bound && thd[1].abs() <= bound && thd[2].abs() <= bound)
+        if !((th[0].abs() <= bound) & (th[1].abs() <= bound) & (th[2].abs() <= bound)
+            & (thd[0].abs() <= bound) & (thd[1].abs() <= bound)
+            & (thd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2411,10 +2419,11 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn regressor_joint(&self, s: &JointState<T>) -> Result<[T; 51], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.th[0].abs() <= bound && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }
@@ -2666,14 +2675,15 @@ impl<T: Real> Simplified<T> {
     )]
     pub fn regressor_mixed(&self, s: &MixedState<T>) -> Result<[T; 51], Error> {
         let bound = T::from_f64(1000000000.0);
-        if !(s.x[0].abs() <= bound && s.x[1].abs() <= bound && s.x[2].abs() <= bound
-            && s.xd[0].abs() <= bound && s.xd[1].abs() <= bound && s.xd[2].abs() <= bound
-            && s.xdd[0].abs() <= bound && s.xdd[1].abs() <= bound
-            && s.xdd[2].abs() <= bound && s.th[0].abs() <= bound
-            && s.th[1].abs() <= bound && s.th[2].abs() <= bound
-            && s.thd[0].abs() <= bound && s.thd[1].abs() <= bound
-            && s.thd[2].abs() <= bound && s.thdd[0].abs() <= bound
-            && s.thdd[1].abs() <= bound && s.thdd[2].abs() <= bound)
+        if !((s.x[0].abs() <= bound) & (s.x[1].abs() <= bound) & (s.x[2].abs() <= bound)
+            & (s.xd[0].abs() <= bound) & (s.xd[1].abs() <= bound)
+            & (s.xd[2].abs() <= bound) & (s.xdd[0].abs() <= bound)
+            & (s.xdd[1].abs() <= bound) & (s.xdd[2].abs() <= bound)
+            & (s.th[0].abs() <= bound) & (s.th[1].abs() <= bound)
+            & (s.th[2].abs() <= bound) & (s.thd[0].abs() <= bound)
+            & (s.thd[1].abs() <= bound) & (s.thd[2].abs() <= bound)
+            & (s.thdd[0].abs() <= bound) & (s.thdd[1].abs() <= bound)
+            & (s.thdd[2].abs() <= bound))
         {
             return Err(Error::InvalidInput);
         }

@@ -1,6 +1,6 @@
-//! The README's "From Rust" section is the crate `.ci/run` builds outside the
-//! workspace (`tests/fresh_crate`): the two must not drift apart, or CI would
-//! build something the README does not say.
+//! The build-script example of `docs/rust.md` is the crate `.ci/run` builds
+//! outside the workspace (`tests/fresh_crate`): the two must not drift
+//! apart, or CI would build something the documents do not say.
 
 use std::path::Path;
 
@@ -12,13 +12,13 @@ fn block<'a>(readme: &'a str, first: &str) -> Option<&'a str> {
 }
 
 #[test]
-fn readme_rust_section_is_the_fresh_crate_ci_builds() {
+fn the_rust_page_example_is_the_fresh_crate_ci_builds() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(root.join("docs/rust.md")).unwrap();
     for (marker, file) in [("// build.rs", "build.rs"), ("// src/main.rs", "src/main.rs")] {
-        let shown = block(&readme, marker).unwrap_or_else(|| panic!("README.md has no block starting {marker}"));
+        let shown = block(&readme, marker).unwrap_or_else(|| panic!("docs/rust.md has no block starting {marker}"));
         let built = std::fs::read_to_string(root.join("tests/fresh_crate").join(file)).unwrap();
-        assert_eq!(shown, built, "README.md's {marker} differs from tests/fresh_crate/{file}");
+        assert_eq!(shown, built, "docs/rust.md's {marker} differs from tests/fresh_crate/{file}");
     }
     let manifest = std::fs::read_to_string(root.join("tests/fresh_crate/Cargo.toml.in")).unwrap();
     for line in ["[build-dependencies]", "[profile.dev.build-override]", "opt-level = 3"] {
