@@ -77,8 +77,8 @@ impl Entry {
 /// after the e-graph, and the hand-derived runtime (M_s and M_f inverse
 /// dynamics only).
 pub fn stages(model: Model, entry: Entry) -> Result<Vec<(&'static str, Option<Stage>)>, String> {
-    let derived = pipeline::derive(model).map_err(|e| e.to_string())?;
-    let optimized = derived.optimize(&Options::default()).map_err(|e| e.to_string())?;
+    let derived = pipeline::derived(model).map_err(|e| e.to_string())?;
+    let optimized = pipeline::optimized(model, &Options::default()).map_err(|e| e.to_string())?;
     let c = pipeline::stage_counts(&derived, &optimized, &entry.name()).map_err(|e| e.to_string())?;
     let stage = |c: pipeline::Counts| Some(Stage { per_eval: c.per_eval, prepare: c.prepare.total() });
     let emitted = emitted_stage(model, entry);

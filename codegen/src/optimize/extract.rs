@@ -14,7 +14,7 @@ use super::analysis::ConstFold;
 use super::cost::CostModel;
 use super::language::Math;
 use egg::{EGraph, Id, Language};
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap};
 use std::rc::Rc;
 
 /// Parameter-only classes move to `prepare`; this weight makes them nearly
@@ -88,30 +88,25 @@ pub fn extract_dag(egraph: &EGraph<Math, ConstFold>, root: Id, cost: &CostModel)
             if children.iter().any(|&c| best[c].is_none() || c == k) {
                 continue;
             }
-            let mut merged: BTreeMap<u32, f64> = BTreeMap::new();
-            let mut cyclic = false;
+            let mut merged: Vec<(u32, f64)> = Vec::new();
             for &c in &children {
                 if let Some(b) = &best[c] {
-                    for &(cls, v) in b.set.iter() {
-                        if cls as usize == k {
-                            cyclic = true;
-                        }
-                        merged.insert(cls, v);
-                    }
+                    merged = union(&merged, &b.set);
                 }
             }
-            if cyclic {
-                continue;
+            if merged.binary_search_by_key(&(k as u32), |e| e.0).is_ok() {
+                continue; // the candidate needs its own class: a cycle
             }
-            let own = own_cost(k, n);
-            merged.insert(k as u32, own);
-            let total: f64 = merged.values().sum();
+            merged = union(&merged, &[(k as u32, own_cost(k, n))]);
+            // Summed in class order, as every candidate's, so that equal
+            // sets give equal totals bit for bit.
+            let total: f64 = merged.iter().map(|e| e.1).sum();
             let better = match &best[k] {
                 None => true,
                 Some(b) => total < b.total - 1e-12,
             };
             if better {
-                best[k] = Some(Best { total, set: Rc::new(merged.into_iter().collect()), node: ni });
+                best[k] = Some(Best { total, set: Rc::new(merged), node: ni });
                 improved = true;
             }
         }
@@ -163,6 +158,34 @@ pub fn extract_dag(egraph: &EGraph<Math, ConstFold>, root: Id, cost: &CostModel)
     let order_k = walk(root_k, &choice, &child_classes).ok_or("extraction: the selection has a cycle")?;
     let order: Vec<(Id, Math)> = order_k.iter().map(|&k| (ids[k], nodes[k][choice[k].unwrap_or(0)].clone())).collect();
     Ok(Selection { order })
+}
+
+/// The union of two class sets sorted by class, in one linear merge; a
+/// class in both takes `b`'s cost (the later child's, as inserting `b`'s
+/// entries into `a` one by one would).
+fn union(a: &[(u32, f64)], b: &[(u32, f64)]) -> Vec<(u32, f64)> {
+    let mut out = Vec::with_capacity(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].0.cmp(&b[j].0) {
+            std::cmp::Ordering::Less => {
+                out.push(a[i]);
+                i += 1;
+            }
+            std::cmp::Ordering::Greater => {
+                out.push(b[j]);
+                j += 1;
+            }
+            std::cmp::Ordering::Equal => {
+                out.push(b[j]);
+                i += 1;
+                j += 1;
+            }
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
+    out
 }
 
 /// The classes below `root` under `choice`, children first; `None` when a

@@ -165,7 +165,17 @@ pub fn derive(model: Model) -> Result<Derived, PipelineError> {
     Ok(Derived { model, entries })
 }
 
-/// [`derive()`] then [`Derived::optimize`], done once per process for each
+/// [`derive()`], done once per process for each model and shared, as
+/// [`optimized`] is: the optimiser, the stage counts of `delta ops` and the
+/// tests all start from the same derivation.
+pub fn derived(model: Model) -> Result<Arc<Derived>, PipelineError> {
+    static DONE: [OnceLock<Result<Arc<Derived>, PipelineError>>; 3] =
+        [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+    let k = Model::ALL.iter().position(|m| *m == model).unwrap_or(0);
+    DONE[k].get_or_init(|| derive(model).map(Arc::new)).clone()
+}
+
+/// [`derived()`] then [`Derived::optimize`], done once per process for each
 /// model and set of options, and shared: the result depends on nothing else
 /// (the generator is deterministic), and a program that writes several
 /// builds of one model (a build script writing the `f64` and `f32` Rust,
@@ -187,7 +197,7 @@ pub fn optimized(model: Model, opts: &Options) -> Result<Arc<Optimized>, Pipelin
             }
         }
     };
-    slot.get_or_init(|| derive(model)?.optimize(opts).map(Arc::new)).clone()
+    slot.get_or_init(|| derived(model)?.optimize(opts).map(Arc::new)).clone()
 }
 
 /// That the regressor reproduces the torques, `Y phi = tau`, on consistent
