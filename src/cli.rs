@@ -209,7 +209,7 @@ pub struct TorqueArgs {
     #[arg(long = "impl", value_enum, default_value = "runtime")]
     pub implementation: ImplArg,
     /// The columns the input file holds.
-    #[arg(long, value_enum, default_value = "mixed")]
+    #[arg(long = "form", alias = "input-form", value_enum, default_value = "mixed")]
     pub input_form: InputForm,
     /// Robot parameters (TOML, keys of docs/model.md section 2); the D3-1200 when absent.
     #[arg(long)]
@@ -219,8 +219,8 @@ pub struct TorqueArgs {
     pub input: PathBuf,
     /// Output torques (CSV: the input's `t` when it has one, then
     /// tau1,tau2,tau3,status).
-    #[arg(long)]
-    pub output: PathBuf,
+    #[arg(long, alias = "output")]
+    pub out: PathBuf,
     /// Carry every input column into the output, before the torques, so
     /// that the result feeds `delta compare` and `delta simulate` directly.
     #[arg(long)]
@@ -284,7 +284,7 @@ impl FeedforwardArg {
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
-    /// The simulated robot's model (the plant; `--plant` is the same option).
+    /// The simulated robot's model (the plant).
     #[arg(long, alias = "plant", value_enum, default_value = "f")]
     pub model: ModelArg,
     /// Robot parameters (TOML); the D3-1200 when absent. With --track: the
@@ -309,11 +309,11 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Tracking experiment: the reference trajectory (CSV with t and the
-    /// columns of --input-form).
+    /// columns of --form).
     #[arg(long)]
     pub track: Option<PathBuf>,
     /// The columns of the reference trajectory.
-    #[arg(long, value_enum, default_value = "mixed")]
+    #[arg(long = "form", alias = "input-form", value_enum, default_value = "mixed")]
     pub input_form: InputForm,
     /// Tracking: the model whose torques along the reference are fed forward.
     #[arg(long, value_enum)]
@@ -361,7 +361,7 @@ pub enum EntryArg {
 #[derive(Args, Debug)]
 pub struct CompareArgs {
     /// The file: torque columns and, for --model, the state columns of
-    /// --input-form (other columns are read past).
+    /// --form (other columns are read past).
     #[arg(long)]
     pub input: PathBuf,
     /// The actual torques: the columns PREFIX1, PREFIX2, PREFIX3.
@@ -378,7 +378,7 @@ pub struct CompareArgs {
     #[arg(long)]
     pub params: Option<PathBuf>,
     /// The state columns --model reads.
-    #[arg(long, value_enum, default_value = "mixed")]
+    #[arg(long = "form", alias = "input-form", value_enum, default_value = "mixed")]
     pub input_form: InputForm,
     /// Print JSON: one object, or a list with an "estimate" field each.
     #[arg(long)]
@@ -516,12 +516,12 @@ pub struct IdentifyArgs {
     /// The model whose parameters are identified.
     #[arg(long, value_enum, default_value = "f")]
     pub model: ModelArg,
-    /// The log: the state columns of --input-form and the measured torques
+    /// The log: the state columns of --form and the measured torques
     /// (PREFIX1..3); optional force columns hx, hy, hz.
     #[arg(long)]
     pub input: PathBuf,
     /// The state columns of the log.
-    #[arg(long, value_enum, default_value = "mixed")]
+    #[arg(long = "form", alias = "input-form", value_enum, default_value = "mixed")]
     pub input_form: InputForm,
     /// The measured torque columns are PREFIX1, PREFIX2, PREFIX3.
     #[arg(long, default_value = "tau")]

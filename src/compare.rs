@@ -95,7 +95,7 @@ pub fn load(sel: &Selection<'_>) -> Result<Loaded, String> {
     let state: Vec<usize> = if sel.model.is_empty() {
         Vec::new()
     } else {
-        let purpose = format!("the state of --input-form {}", sel.input_form.form().name());
+        let purpose = format!("the state of --form {}", sel.input_form.form().name());
         trajectory_csv::required_columns(sel.input_form)
             .iter()
             .map(|n| cols.index(n, &purpose))

@@ -2,7 +2,7 @@
 //! operation counts of what was written.
 
 use crate::cli::{FloatArg, GenerateArgs, Lang, ModelsArg, TrigArg};
-use delta_codegen::builder::write_all;
+use delta_codegen::builder::{check_out_dir, write_all};
 use delta_codegen::emit::{Float, Trig};
 use delta_codegen::models::Model;
 use delta_codegen::Builder;
@@ -26,6 +26,7 @@ pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
         return Err("--no-selftest applies to C and Structured Text; the Rust has no self-test".into());
     }
     let params = crate::params_file::load(args.params.as_deref())?;
+    check_out_dir(&args.out).map_err(|e| e.to_string())?;
     if args.params.is_some() && !args.fold_params {
         let used = match args.lang {
             Lang::Rust => "the file was only validated",

@@ -1,6 +1,6 @@
 //! An output file must not be one of the files the command reads: every
 //! command reads its inputs before it writes, so writing over one would
-//! lose it (`delta torque --input run.csv --output run.csv` replaced the
+//! lose it (`delta torque --input run.csv --out run.csv` replaced the
 //! states with their torques).
 
 use std::path::Path;

@@ -10,7 +10,7 @@ use std::process::ExitCode;
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
     let inputs = [(Some(args.input.as_path()), "--input"), (args.params.as_deref(), "--params")];
-    crate::outputs::check_not_an_input(&args.output, &inputs)?;
+    crate::outputs::check_not_an_input(&args.out, &inputs)?;
     let params = crate::params_file::load(args.params.as_deref())?;
     let model: Box<dyn InverseDynamics<f64>> = match (args.implementation, args.model) {
         (ImplArg::Runtime, ModelArg::S) => Box::new(Simplified::new(&params).map_err(|e| e.to_string())?),
@@ -28,7 +28,7 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
     };
     let mixed = args.input_form == InputForm::Mixed;
     if !mixed && (args.project.is_some() || args.consistency_tol.is_some()) {
-        return Err("--project and --consistency-tol apply to mixed input (--input-form mixed)".into());
+        return Err("--project and --consistency-tol apply to mixed input (--form mixed)".into());
     }
     let tol = args.consistency_tol.unwrap_or_else(consistency_tol::<f64>);
     if !(tol.is_finite() && tol > 0.0) {
@@ -58,7 +58,7 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         outcomes.push(outcome);
     }
     let carried = carried_columns(args, &rows)?;
-    trajectory_csv::write(&args.output, &outcomes, carried.as_ref())?;
+    trajectory_csv::write(&args.out, &outcomes, carried.as_ref())?;
     let failed = outcomes.iter().filter(|o| o.is_err()).count();
     if failed == 0 {
         Ok(ExitCode::SUCCESS)

@@ -16,8 +16,9 @@ use std::path::{Path, PathBuf};
 /// Generates code for one or more models.
 ///
 /// Defaults: parameters read at run time (a `prepare` step computes the
-/// coefficients once per robot), `double` C, the math library's sine and cosine,
-/// the optimiser's default rules.
+/// coefficients once per robot), `double` C, sine and cosine from the
+/// bounded-range table kernel ([`Trig::Poly`]; [`Builder::trig`] selects the
+/// math library's instead), the optimiser's default rules.
 ///
 /// ```
 /// use delta_codegen::{emit::Float, models::Model, Builder};
@@ -296,14 +297,22 @@ impl Builder {
     }
 }
 
-/// Writes each file into `dir` (created if needed), only when its content changed.
-pub fn write_all(dir: &Path, files: &[File]) -> Result<Vec<Written>, BuildError> {
+/// That `dir` can hold the files: a directory, or nothing yet. The
+/// command line asks before generating, so that a wrong path fails at once
+/// rather than after the optimiser's seconds.
+pub fn check_out_dir(dir: &Path) -> Result<(), BuildError> {
     if dir.exists() && !dir.is_dir() {
         // create_dir_all's own message is "File exists", which does not say
         // what is wrong with the path.
         let why = "not a directory: the files are written into one, a file per model";
         return Err(BuildError::Io(dir.to_path_buf(), std::io::Error::new(std::io::ErrorKind::NotADirectory, why)));
     }
+    Ok(())
+}
+
+/// Writes each file into `dir` (created if needed), only when its content changed.
+pub fn write_all(dir: &Path, files: &[File]) -> Result<Vec<Written>, BuildError> {
+    check_out_dir(dir)?;
     std::fs::create_dir_all(dir).map_err(|e| BuildError::Io(dir.to_path_buf(), e))?;
     files
         .iter()

@@ -714,7 +714,7 @@ impl Signature {
 
     /// Every entry point of a model: inverse dynamics in each form, and
     /// forward dynamics, without and with the external force; the mass
-    /// matrix; the energies.
+    /// matrix; the energies; the regressor in the joint and mixed forms.
     pub fn all() -> Vec<Signature> {
         let mut v: Vec<Signature> =
             Form::ALL.iter().flat_map(|&f| [Signature::of(f, false), Signature::of(f, true)]).collect();

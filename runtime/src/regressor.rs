@@ -12,7 +12,7 @@
 //! does not depend on is zero (M_s has no `I1`, M_fp no `I2`), and some
 //! columns repeat others (`m0` and `m_p` always). Which combinations the
 //! torques can identify, the base parameters, is found numerically from `Y`
-//! (`delta identify`, `delta regressor`).
+//! (`delta identify`, `delta base-params`).
 //!
 //! ```
 //! use delta_runtime::regressor::{standard_values, STANDARD};

@@ -1,6 +1,6 @@
 /* Reads values (one per line) and prints delta_sign of each as the build's
  * type: the generated friction direction against the Rust's, bit for bit,
- * at zero of either sign, NaN and the infinities (tests/emitted_c.rs). */
+ * at zero of either sign, NaN and the infinities (tests/it/emitted_c.rs). */
 #include <stdio.h>
 #include "delta_common.h"
 

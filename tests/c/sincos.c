@@ -1,6 +1,6 @@
 /* Reads angles (one per line) and prints delta_sincos of each as the build's
  * type, to the digits that identify it: the generated kernel against the
- * Rust's, bit for bit (tests/emitted_c.rs). */
+ * Rust's, bit for bit (tests/it/emitted_c.rs). */
 #include <stdio.h>
 #include "delta_common.h"
 

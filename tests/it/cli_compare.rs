@@ -1,11 +1,12 @@
 //! `delta compare` end to end: its statistics against a direct computation,
 //! a model against its own torques, rows it cannot evaluate, bad input.
 
+use crate::common::cli::delta;
 use delta_runtime::sample::{consistent_states, Limits};
 use delta_runtime::Params;
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn tmp(name: &str, text: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_compare");
@@ -13,10 +14,6 @@ fn tmp(name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
-}
-
-fn delta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
 }
 
 fn json(o: &Output) -> Value {
@@ -87,7 +84,7 @@ fn a_model_against_its_own_torques_gives_zeros_and_unreachable_rows_are_counted(
     csv += "0,0,-2.5,0,0,0,0,0,0,1,2,3\n";
     csv += "0,0,-0.9,0,0,0,0,0,0,,,\n";
     let f = tmp("own.csv", &csv);
-    let args = ["compare", "--input", f.to_str().unwrap(), "--model", "f", "--input-form", "cartesian", "--json"];
+    let args = ["compare", "--input", f.to_str().unwrap(), "--model", "f", "--form", "cartesian", "--json"];
     let o = delta(&args);
     let v = json(&o);
     assert_eq!(v["rows"], 40);
@@ -95,7 +92,7 @@ fn a_model_against_its_own_torques_gives_zeros_and_unreachable_rows_are_counted(
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("M_f: rows left out of the statistics: 1 unreachable, 1 with a blank cell"), "{err}");
     // M_s against M_f's torques: not zero.
-    let args = ["compare", "--input", f.to_str().unwrap(), "--model", "s", "--input-form", "cartesian", "--json"];
+    let args = ["compare", "--input", f.to_str().unwrap(), "--model", "s", "--form", "cartesian", "--json"];
     let v = json(&delta(&args));
     assert!(vec3(&v["rms"]).iter().all(|e| *e > 1e-3), "{v}");
 }
@@ -122,7 +119,7 @@ fn bad_input_names_the_problem() {
         ("empty", "", vec!["--estimate", "e"], "empty"),
         ("no-rows", "tau1,tau2,tau3,e1,e2,e3\n", vec!["--estimate", "e"], "no data rows"),
         ("no-estimate", good, vec![], "give at least one --estimate"),
-        ("no-state", good, vec!["--model", "f"], "missing column 'x' (the state of --input-form mixed)"),
+        ("no-state", good, vec!["--model", "f"], "missing column 'x' (the state of --form mixed)"),
     ];
     for (name, text, extra, message) in cases {
         let f = tmp(&format!("bad-{name}.csv"), text);

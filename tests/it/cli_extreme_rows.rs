@@ -5,9 +5,7 @@
 //! `--impl` (M_s and M_f; M_fp has only the generated one): both refuse
 //! every input beyond the bound of 1e9 (SI units).
 
-mod common;
-
-use common::cli::{assert_refused, delta, scratch, torque};
+use crate::common::cli::{assert_refused, delta, scratch, torque};
 use std::path::{Path, PathBuf};
 
 fn tmp(name: &str) -> PathBuf {
@@ -62,7 +60,7 @@ fn states_with(name: &str, extreme: &[(usize, &str, &str)]) -> (PathBuf, Vec<usi
     (path, extreme.iter().map(|e| e.0).collect())
 }
 
-/// The columns of `form`, with `t`, as `delta torque --input-form` reads them.
+/// The columns of `form`, with `t`, as `delta torque --form` reads them.
 fn columns_of(path: &Path, form: &str, name: &str) -> PathBuf {
     let (header, rows) = read(path);
     let wanted = |h: &str| {
@@ -159,16 +157,7 @@ fn identify_refuses_an_extreme_state_or_torque_naming_its_line() {
     // A log of the excitation trajectory with the D3-1200's torques.
     let (states, _) = states_with("identify-states", &[]);
     let log = tmp("identify-torques.csv");
-    run_ok(&[
-        "torque",
-        "--model",
-        "f",
-        "--input",
-        states.to_str().unwrap(),
-        "--output",
-        log.to_str().unwrap(),
-        "--keep",
-    ]);
+    run_ok(&["torque", "--model", "f", "--input", states.to_str().unwrap(), "--out", log.to_str().unwrap(), "--keep"]);
     let (header, rows) = read(&log);
     let status = header.iter().position(|h| h == "status").unwrap();
     let drop = |r: &Vec<String>| r.iter().enumerate().filter(|&(k, _)| k != status).map(|(_, c)| c.clone()).collect();

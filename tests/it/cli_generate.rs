@@ -1,11 +1,7 @@
 //! `delta generate`: what it writes, what it prints, and its errors.
 
+use crate::common::cli::delta;
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn delta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
-}
 
 fn tmp(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_generate").join(name);
@@ -29,7 +25,8 @@ fn generates_rust_and_c_and_prints_the_counts() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("unchanged"));
 
     let out = tmp("rust");
-    let o = delta(&["generate", "--lang", "rust", "--model", "all", "--fold-params", "--out", out.to_str().unwrap()]);
+    // One model: `--model all` is the Structured Text test's (each run optimises afresh).
+    let o = delta(&["generate", "--lang", "rust", "--model", "f", "--fold-params", "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let full = std::fs::read_to_string(out.join("full.rs")).unwrap();
     assert!(
@@ -37,7 +34,7 @@ fn generates_rust_and_c_and_prints_the_counts() {
             && full.contains("pub fn folded() -> Self")
             && full.contains("pub fn new(params: &Params) -> Result<Self, Error>")
     );
-    assert!(out.join("simplified.rs").exists() && out.join("paper_form.rs").exists());
+    assert!(!out.join("simplified.rs").exists() && !out.join("paper_form.rs").exists());
 }
 
 #[test]
@@ -139,7 +136,7 @@ fn builder_reads_the_parameter_files_the_cli_reads() {
     let text = std::fs::read_to_string(root.join("robots/d3-1200.toml")).unwrap().replace("l2 = 0.9", "l2 = -0.9");
     std::fs::write(&bad, text).unwrap();
     let e = Builder::new(Model::Full).params_file(&bad).unwrap_err().to_string();
-    let o = delta(&["torque", "--model", "f", "--params", bad.to_str().unwrap(), "--input", "-", "--output", "-"]);
+    let o = delta(&["torque", "--model", "f", "--params", bad.to_str().unwrap(), "--input", "-", "--out", "-"]);
     let cli = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("bad.toml") && e.contains("l2"), "{e}");
     assert!(cli.contains(e.trim_start_matches("invalid parameters: ")), "builder: {e}\ncli: {cli}");

@@ -4,9 +4,9 @@
 //! it writes (read back by `delta torque`), its predictions on another
 //! trajectory, and its refusals.
 
-mod common;
+use crate::common;
 
-use common::cli::{assert_refused, delta};
+use crate::common::cli::{assert_refused, delta};
 use delta_dynamics::base_params::{free_columns, BaseParams};
 use delta_dynamics::cli::FrictionArg;
 use delta_runtime::regressor::standard_values;
@@ -41,7 +41,7 @@ fn run_ok(args: &[&str]) -> String {
 /// as CSV with every input column kept.
 fn torques(states: &Path, params: &Path, out: &Path) -> Vec<Vec<String>> {
     let (s, p, o) = (states.to_str().unwrap(), params.to_str().unwrap(), out.to_str().unwrap());
-    run_ok(&["torque", "--model", "f", "--impl", "generated", "--params", p, "--input", s, "--output", o, "--keep"]);
+    run_ok(&["torque", "--model", "f", "--impl", "generated", "--params", p, "--input", s, "--out", o, "--keep"]);
     let text = std::fs::read_to_string(out).unwrap();
     text.lines().map(|l| l.split(',').map(str::to_owned).collect()).collect()
 }
@@ -151,7 +151,7 @@ fn noise_free_logs_give_the_true_base_parameters_and_a_file_that_reproduces_them
     let joint_log = tmp("clean-joint-log.csv");
     std::fs::write(&joint_log, joint.join("\n") + "\n").unwrap();
     let (jl, jout) = (joint_log.to_str().unwrap(), tmp("clean-joint.toml"));
-    let args = ["identify", "--model", "f", "--input", jl, "--input-form", "joint", "--params", NOMINAL, "--json"];
+    let args = ["identify", "--model", "f", "--input", jl, "--form", "joint", "--params", NOMINAL, "--json"];
     let text = run_ok(&[&args[..], &["--out", jout.to_str().unwrap()]].concat());
     let from_joints = values(&serde_json::from_str(&text).unwrap(), "value");
     for (j, (a, b)) in from_joints.iter().zip(&got).enumerate() {

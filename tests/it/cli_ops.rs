@@ -2,11 +2,21 @@
 
 use serde_json::Value;
 use std::process::Command;
+use std::sync::OnceLock;
 
+/// `delta ops --model model --json`, run once per model and shared by the
+/// tests (each run optimises the model afresh, seconds for M_fp).
 fn ops(model: &str) -> Value {
-    let o = Command::new(env!("CARGO_BIN_EXE_delta")).args(["ops", "--model", model, "--json"]).output().unwrap();
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_slice(&o.stdout).expect("JSON")
+    static REPORTS: [OnceLock<Value>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+    let k = ["s", "f", "fp"].iter().position(|m| *m == model).expect("a model");
+    REPORTS[k]
+        .get_or_init(|| {
+            let o =
+                Command::new(env!("CARGO_BIN_EXE_delta")).args(["ops", "--model", model, "--json"]).output().unwrap();
+            assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+            serde_json::from_slice(&o.stdout).expect("JSON")
+        })
+        .clone()
 }
 
 #[test]

@@ -2,9 +2,9 @@
 //! series and the expected number of points, and renders (resvg) to a
 //! picture that is neither empty nor a blot; bad input writes nothing.
 
-mod common;
+use crate::common;
 
-use common::cli::{assert_refused, delta};
+use crate::common::cli::{assert_refused, delta};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -28,7 +28,7 @@ fn torque_file(tag: &str) -> (PathBuf, usize) {
         "--keep",
         "--input",
         traj.to_str().unwrap(),
-        "--output",
+        "--out",
         with_tau.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));

@@ -1,9 +1,9 @@
 //! `delta simulate` end to end: torques in, states out that `delta torque`
 //! reads back; the tracking experiment; exit codes and messages for bad input.
 
-mod common;
+use crate::common;
 
-use common::cli::{assert_refused, delta};
+use crate::common::cli::{assert_refused, delta};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -41,7 +41,7 @@ const REFERENCE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/trajector
 
 /// `delta simulate --track` on the example reference, with `extra` options.
 fn track(extra: &[&str]) -> Output {
-    let mut args = vec!["simulate", "--track", REFERENCE, "--input-form", "cartesian"];
+    let mut args = vec!["simulate", "--track", REFERENCE, "--form", "cartesian"];
     args.extend(extra);
     delta(&args)
 }
@@ -76,7 +76,7 @@ fn holding_torques_keep_the_robot_at_rest_and_torque_reads_the_states_back() {
     // The states are consistent mixed rows: `delta torque` gives back the
     // torques that produced them.
     let tau = tmp("hold-tau.csv");
-    let o = delta(&["torque", "--model", "f", "--input", out.to_str().unwrap(), "--output", tau.to_str().unwrap()]);
+    let o = delta(&["torque", "--model", "f", "--input", out.to_str().unwrap(), "--out", tau.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = std::fs::read_to_string(&tau).unwrap();
     // The time stamps are carried through.
@@ -198,7 +198,7 @@ fn bad_input_is_refused_and_nothing_is_written() {
     // A reference without time stamps.
     let no_t = tmp("no-t.csv");
     std::fs::write(&no_t, "x,y,z,xd,yd,zd,xdd,ydd,zdd\n0,0,-0.9,0,0,0,0,0,0\n0,0,-0.9,0,0,0,0,0,0\n").unwrap();
-    let args = ["simulate", "--track", no_t.to_str().unwrap(), "--input-form", "cartesian", "--feedforward", "f"];
+    let args = ["simulate", "--track", no_t.to_str().unwrap(), "--form", "cartesian", "--feedforward", "f"];
     let o = delta(&[&args[..], &["--kp", "1", "--kd", "1"]].concat());
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("needs a 't' column"), "{}", stderr(&o));

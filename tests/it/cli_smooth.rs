@@ -2,9 +2,9 @@
 //! better than finite differences; torques from the smoothed log close to
 //! the true ones; bad logs refused by name.
 
-mod common;
+use crate::common;
 
-use common::cli::{assert_refused, delta};
+use crate::common::cli::{assert_refused, delta};
 use delta_runtime::sample::SplitMix64;
 use delta_runtime::{JointState, Params};
 use std::path::PathBuf;

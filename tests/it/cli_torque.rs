@@ -1,18 +1,15 @@
 //! `delta torque` end to end: the CSV contract, exit codes and messages.
 
-mod common;
+use crate::common;
 
+use crate::common::cli::delta;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 fn tmp(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_torque");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
-}
-
-fn delta(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
 }
 
 fn stderr(o: &Output) -> String {
@@ -145,13 +142,13 @@ fn rows_that_cannot_be_computed_get_a_status_and_exit_code_3() {
         "torque",
         "--model",
         "s",
-        "--input-form",
+        "--form",
         "joint",
         "--params",
         params.to_str().unwrap(),
         "--input",
         input.to_str().unwrap(),
-        "--output",
+        "--out",
         output.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
@@ -196,13 +193,13 @@ fn parameter_files_are_checked_key_by_key() {
             "torque",
             "--model",
             "f",
-            "--input-form",
+            "--form",
             "cartesian",
             "--params",
             params,
             "--input",
             input.to_str().unwrap(),
-            "--output",
+            "--out",
             output.to_str().unwrap(),
         ])
     };
@@ -238,7 +235,7 @@ fn unavailable_combinations_and_bad_arguments_exit_2() {
     let o = torque("fp", "cartesian", &input, &output);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--model fp has no hand-derived runtime"), "{}", stderr(&o));
-    let o = delta(&["torque", "--model", "q", "--input", "a", "--output", "b"]);
+    let o = delta(&["torque", "--model", "q", "--input", "a", "--out", "b"]);
     assert_eq!(o.status.code(), Some(2));
 }
 
@@ -250,7 +247,7 @@ fn hand_typed_mixed_input_is_named_inconsistent_and_can_be_accepted_or_projected
         .unwrap();
     let run = |extra: &[&str]| {
         let mut args = vec!["torque", "--model", "f", "--impl", "generated", "--input", input.to_str().unwrap()];
-        args.extend(["--output", output.to_str().unwrap()]);
+        args.extend(["--out", output.to_str().unwrap()]);
         args.extend(extra);
         delta(&args)
     };
@@ -288,11 +285,11 @@ fn output_carries_the_time_and_with_keep_every_input_column() {
         "f",
         "--impl",
         "generated",
-        "--input-form",
+        "--form",
         "cartesian",
         "--input",
         input,
-        "--output",
+        "--out",
         kept.to_str().unwrap(),
         "--keep",
     ]);
@@ -303,8 +300,7 @@ fn output_carries_the_time_and_with_keep_every_input_column() {
     // Copied as written, and the result feeds `delta compare` directly:
     // the model against its own torques.
     assert!(text.lines().nth(2).unwrap().starts_with(source.lines().nth(2).unwrap()));
-    let o =
-        delta(&["compare", "--input", kept.to_str().unwrap(), "--model", "f", "--input-form", "cartesian", "--json"]);
+    let o = delta(&["compare", "--input", kept.to_str().unwrap(), "--model", "f", "--form", "cartesian", "--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v["max_abs"].as_array().unwrap().iter().all(|e| e.as_f64().unwrap() < 1e-9), "{v}");
@@ -318,8 +314,7 @@ fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
     // The same file by another spelling of its path.
     let same = input.parent().unwrap().join(".").join("own-output.csv");
     for (out, what) in [(&input, "itself"), (&same, "another spelling")] {
-        let o =
-            delta(&["torque", "--model", "f", "--input", input.to_str().unwrap(), "--output", out.to_str().unwrap()]);
+        let o = delta(&["torque", "--model", "f", "--input", input.to_str().unwrap(), "--out", out.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{what}: {}", stderr(&o));
         assert!(stderr(&o).contains("the output is the file --input reads"), "{what}: {}", stderr(&o));
         assert_eq!(std::fs::read_to_string(&input).unwrap(), text, "{what}: the input is kept");

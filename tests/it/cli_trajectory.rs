@@ -2,9 +2,9 @@
 //! rates are the derivatives of their positions, within their limits; bad
 //! specs are refused by name and nothing is written.
 
-mod common;
+use crate::common;
 
-use common::cli::{assert_refused, delta};
+use crate::common::cli::{assert_refused, delta};
 use delta_runtime::kinematics::constraint_residuals;
 use delta_runtime::Params;
 use std::path::{Path, PathBuf};

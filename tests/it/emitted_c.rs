@@ -3,9 +3,9 @@
 //! emitted Rust, and checked for its documented statuses. Also: the C checked
 //! in under generated/c is exactly what the generator writes.
 
-mod common;
+use crate::common;
 
-use common::{GCC_SANITIZED, GCC_STRICT};
+use crate::common::{GCC_SANITIZED, GCC_STRICT};
 
 use delta_codegen::builder::write_all;
 use delta_codegen::emit::{Float, Trig};
@@ -16,6 +16,7 @@ use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, Mix
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::{Arc, Mutex, OnceLock};
 
 fn dir(name: &str) -> PathBuf {
     let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("emitted_c").join(name);
@@ -23,9 +24,24 @@ fn dir(name: &str) -> PathBuf {
     d
 }
 
-/// Generates the C (all models) into `out` and builds the harness there.
-fn build_harness(out: &Path, float: Float, extra: &[&str]) -> PathBuf {
-    build_harness_with(out, Builder::all().float(float), extra)
+/// The harness for every model in `float` with `trig`, compiled with
+/// `extra`: built once per test run and shared, since several tests call
+/// the same build (gcc takes seconds on the three models, more under the
+/// sanitizers).
+fn build_harness(float: Float, trig: Trig, extra: &'static [&'static str]) -> PathBuf {
+    /// A build's key and the harness it produced, once produced.
+    type Built = (Float, Trig, &'static [&'static str], Arc<OnceLock<PathBuf>>);
+    static BUILT: Mutex<Vec<Built>> = Mutex::new(Vec::new());
+    let (k, slot) = {
+        let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
+        let k = built.iter().position(|b| (b.0, b.1, b.2) == (float, trig, extra)).unwrap_or_else(|| {
+            built.push((float, trig, extra, Arc::default()));
+            built.len() - 1
+        });
+        (k, built[k].3.clone())
+    };
+    slot.get_or_init(|| build_harness_with(&dir(&format!("shared-{k}")), Builder::all().float(float).trig(trig), extra))
+        .clone()
 }
 
 fn build_harness_with(out: &Path, builder: Builder, extra: &[&str]) -> PathBuf {
@@ -267,7 +283,7 @@ fn compare_with_rust(exe: &Path, rel: f64) -> f64 {
 
 #[test]
 fn emitted_c_in_double_agrees_with_the_rust() {
-    let exe = build_harness(&dir("double"), Float::F64, &[]);
+    let exe = build_harness(Float::F64, Trig::Poly, &[]);
     let worst = compare_with_rust(&exe, 1e-12);
     println!("C double vs Rust: worst relative difference {worst:e}");
     let worst = compare_forward_with_rust(&exe, 1e-12);
@@ -278,7 +294,7 @@ fn emitted_c_in_double_agrees_with_the_rust() {
 
 #[test]
 fn emitted_c_without_contraction_agrees_with_the_rust() {
-    let exe = build_harness(&dir("nocontract"), Float::F64, &["-ffp-contract=off"]);
+    let exe = build_harness(Float::F64, Trig::Poly, &["-ffp-contract=off"]);
     compare_with_rust(&exe, 1e-12);
 }
 
@@ -314,21 +330,21 @@ fn header_only_c_agrees_with_the_rust() {
 
 #[test]
 fn emitted_c_in_float_stays_within_1e_4() {
-    let exe = build_harness(&dir("float"), Float::F32, &[]);
+    let exe = build_harness(Float::F32, Trig::Poly, &[]);
     let worst = compare_with_rust(&exe, 1e-4);
     println!("C float vs Rust f64: worst relative difference {worst:e}");
     let worst = compare_forward_with_rust(&exe, 1e-4);
     println!("C float forward dynamics, mass matrix, energies vs Rust f64: worst relative difference {worst:e}");
     let worst = compare_regressor_with_rust(&exe, 1e-4);
     println!("C float regressor vs Rust f64: worst relative difference {worst:e}");
-    let exe = build_harness_with(&dir("float-poly"), Builder::all().float(Float::F32).trig(Trig::Poly), &[]);
+    let exe = build_harness(Float::F32, Trig::Libm, &[]);
     let worst = compare_with_rust(&exe, 1e-4);
-    println!("C float, polynomial trigonometry, vs Rust f64: worst relative difference {worst:e}");
+    println!("C float, the math library's trigonometry, vs Rust f64: worst relative difference {worst:e}");
 }
 
 #[test]
 fn emitted_c_is_clean_under_sanitizers_and_returns_documented_statuses() {
-    let exe = build_harness(&dir("sanitized"), Float::F64, GCC_SANITIZED);
+    let exe = build_harness(Float::F64, Trig::Poly, GCC_SANITIZED);
     let p = Params::d3_1200();
     let good = consistent_states(&p, 8, 1, &Limits::default())[0];
     let mut nan = good;
@@ -387,17 +403,6 @@ fn emitted_c_is_clean_under_sanitizers_and_returns_documented_statuses() {
         let (prepare, _) = run(&exe, &bad, &[]);
         assert_eq!(prepare, "prepare 1 1 1", "{bad:?}");
     }
-}
-
-#[test]
-fn generating_twice_gives_identical_files() {
-    // (That the checked-in C is current is a golden test: tests/golden.rs.)
-    let (_, a) = Builder::all().c_files().unwrap();
-    let (_, b) = Builder::all().c_files().unwrap();
-    assert_eq!(a, b);
-    let (_, ra) = Builder::all().rust_files().unwrap();
-    let (_, rb) = Builder::all().rust_files().unwrap();
-    assert_eq!(ra, rb);
 }
 
 #[test]
@@ -475,21 +480,21 @@ fn scaled_difference(a: &[f64], b: &[f64], rel: f64, what: &str) -> f64 {
 
 #[test]
 fn emitted_c_joint_and_cartesian_entry_points_agree_with_the_runtime() {
-    let exe = build_harness(&dir("forms"), Float::F64, GCC_SANITIZED);
+    let exe = build_harness(Float::F64, Trig::Poly, GCC_SANITIZED);
     let (tau, state) = compare_forms_with_runtime(&exe, 1e-12);
     println!("C double joint and Cartesian vs runtime: torques {tau:e}, state {state:e}");
 }
 
 #[test]
 fn emitted_c_joint_and_cartesian_entry_points_in_float_stay_within_1e_4() {
-    let exe = build_harness(&dir("forms-float"), Float::F32, &[]);
+    let exe = build_harness(Float::F32, Trig::Poly, &[]);
     let (tau, state) = compare_forms_with_runtime(&exe, 1e-4);
     println!("C float joint and Cartesian vs runtime f64: torques {tau:e}, state {state:e}");
 }
 
 #[test]
 fn emitted_c_gives_every_reference_vector_in_every_input_form() {
-    reference_vectors_in_every_form(&build_harness(&dir("vectors"), Float::F64, &[]), 1e-9);
+    reference_vectors_in_every_form(&build_harness(Float::F64, Trig::Poly, &[]), 1e-9);
 }
 
 /// The float build's guards see what the double build's see: every
@@ -500,9 +505,9 @@ fn emitted_c_gives_every_reference_vector_in_every_input_form() {
 /// threshold: these were called singular while `gram_z` was tested first).
 #[test]
 fn the_float_build_calls_every_unreachable_pose_unreachable() {
-    let float = build_harness(&dir("vectors-float"), Float::F32, &[]);
+    let float = build_harness(Float::F32, Trig::Poly, &[]);
     reference_vectors_in_every_form(&float, 1e-4);
-    let double = build_harness(&dir("joint-statuses"), Float::F64, &[]);
+    let double = build_harness(Float::F64, Trig::Poly, &[]);
     let p = Params::d3_1200();
     let mut rng = SplitMix64::new(32);
     let zero = [0.0; 3];
@@ -592,7 +597,7 @@ fn reference_vectors_in_every_form(exe: &Path, tol: f64) {
 
 #[test]
 fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
-    let exe = build_harness(&dir("form-statuses"), Float::F64, GCC_SANITIZED);
+    let exe = build_harness(Float::F64, Trig::Poly, GCC_SANITIZED);
     let p = Params::d3_1200();
     let zero = [0.0; 3];
     let at = |x: [f64; 3], th: [f64; 3]| MixedState { x, xd: zero, xdd: zero, th, thd: zero, thdd: zero };
@@ -647,7 +652,7 @@ fn emitted_c_reports_unreachable_and_singular_poses_and_leaves_outputs_alone() {
 /// only the outputs are tested (and the inputs no output reads).
 #[test]
 fn emitted_c_refuses_every_non_finite_input_of_every_entry_point() {
-    let exe = build_harness(&dir("non-finite"), Float::F64, GCC_SANITIZED);
+    let exe = build_harness(Float::F64, Trig::Poly, GCC_SANITIZED);
     let p = Params::d3_1200();
     let st = consistent_states(&p, 41, 1, &Limits::default())[0];
     let mut lines: Vec<FormLine> = Vec::new();
@@ -812,13 +817,13 @@ fn emitted_c_sign_is_the_rust_sign_at_zero_nan_and_the_infinities() {
 }
 
 #[test]
-fn emitted_c_with_polynomial_trigonometry_agrees_with_the_rust() {
-    let out = dir("poly");
-    let exe = build_harness_with(&out, Builder::all().trig(Trig::Poly), GCC_SANITIZED);
-    let common = std::fs::read_to_string(out.join("delta_common.h")).unwrap();
-    assert!(common.contains("delta_sincos"), "the polynomial build calls the kernel");
+fn emitted_c_with_the_math_librarys_trigonometry_agrees_with_the_rust() {
+    let out = dir("libm");
+    let exe = build_harness_with(&out, Builder::all().trig(Trig::Libm), GCC_SANITIZED);
+    let model = std::fs::read_to_string(out.join("delta_f.c")).unwrap();
+    assert!(!model.contains("delta_sincos") && model.contains("sin("), "the libm build calls sin and cos");
     let worst = compare_with_rust(&exe, 1e-12);
-    println!("C polynomial trigonometry vs Rust (libm): worst relative difference {worst:e}");
+    println!("C with libm trigonometry vs Rust (table kernel): worst relative difference {worst:e}");
     compare_forms_with_runtime(&exe, 1e-12);
     reference_vectors_in_every_form(&exe, 1e-9);
 }

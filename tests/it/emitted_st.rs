@@ -1,14 +1,14 @@
 //! The emitted Structured Text, run by the test interpreter of its subset
-//! (`tests/common/st.rs`): every entry point of every model against the
+//! (`tests/it/common/st.rs`): every entry point of every model against the
 //! generated Rust on consistent states of three robots (1e-12 relative,
 //! LREAL), the status codes of bad input, unreachable, singular and
 //! inconsistent states, and a broken file refused by the parser or caught by
 //! the numbers.
 
-mod common;
+use crate::common;
 
-use common::param_sets;
-use common::st::{Program, Value};
+use crate::common::param_sets;
+use crate::common::st::{Program, Value};
 use delta_codegen::models::Model;
 use delta_codegen::Builder;
 use delta_generated::{Full, PaperForm, Simplified};
@@ -203,7 +203,7 @@ fn folded_and_real_builds_parse_and_agree() {
 /// The REAL build's guards, in f32 arithmetic, see what the double build's
 /// see: every random joint pose that the generated Rust in f64 calls
 /// unreachable is unreachable (3) here too, not singular, though float's
-/// singular thresholds are wider (as in tests/emitted_c.rs for the C).
+/// singular thresholds are wider (as in tests/it/emitted_c.rs for the C).
 #[test]
 fn the_real_build_calls_every_unreachable_joint_pose_unreachable() {
     let files = Builder::all().float(delta_codegen::emit::Float::F32).st_files().unwrap().1;
@@ -227,11 +227,6 @@ fn the_real_build_calls_every_unreachable_joint_pose_unreachable() {
         }
     }
     assert!(unreachable >= 50, "only {unreachable} of the poses are out of reach");
-}
-
-#[test]
-fn generating_twice_gives_identical_files() {
-    assert_eq!(files(), files());
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! The float build's error: for every model and entry point, the generated
 //! code in `f32` against the same code in `f64`, over a dense sample of the
 //! workspace and a band near its singular boundary. The bound held here is
-//! the one BENCHMARKS.md reports (`cargo test --test float_error_bound --
+//! the one BENCHMARKS.md reports (`cargo test --test it float_error_bound --
 //! --nocapture` prints the measured figures).
 
 use delta_generated::{Full, PaperForm, Simplified};

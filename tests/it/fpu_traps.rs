@@ -6,9 +6,7 @@
 //! `prepare` on hostile parameters, and the self-test: no call raises
 //! SIGFPE, and errno stays 0 (no domain error in the math library).
 
-mod common;
-
-use common::{param_sets, GCC_STRICT};
+use crate::common::{param_sets, GCC_STRICT};
 
 use delta_codegen::builder::write_all;
 use delta_codegen::emit::Float;

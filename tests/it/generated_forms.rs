@@ -3,9 +3,9 @@
 //! kinematics, the reference vectors in all three input forms, and the state
 //! they return on request.
 
-mod common;
+use crate::common;
 
-use common::{assert_close, param_sets, tangential_rod_pose};
+use crate::common::{assert_close, param_sets, tangential_rod_pose};
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{CartesianState, Error, InverseDynamics, JointState, Params};

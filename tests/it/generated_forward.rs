@@ -4,9 +4,7 @@
 //! runtime's for M_s and M_f), symmetric and positive definite, and the
 //! energies agree with the mass matrix and the static torques.
 
-mod common;
-
-use common::{assert_close, param_sets};
+use crate::common::{assert_close, param_sets};
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{Error, ForwardDynamics, InverseDynamics, JointState, Params};

@@ -9,7 +9,7 @@ use delta_codegen::pipeline;
 #[test]
 fn graph_sizes_of_each_model() {
     for model in Model::ALL {
-        let d = pipeline::derive(model).unwrap();
+        let d = pipeline::derived(model).unwrap();
         let (tree, dag) = d.counts("tau_mixed").unwrap();
         let nodes = d.graph_len("tau_mixed").unwrap();
         let (dag_all, tree_all) =

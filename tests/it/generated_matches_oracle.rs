@@ -2,11 +2,11 @@
 //! hyper-dual oracle for all three models, with the hand-derived runtime for
 //! M_s and M_f, and with the Pinocchio reference vectors.
 
-mod common;
+use crate::common;
 
-use common::interpreted::{Interpreted, Stage};
-use common::oracle::{self, Model as OracleModel};
-use common::{assert_close, param_sets};
+use crate::common::interpreted::{Interpreted, Stage};
+use crate::common::oracle::{self, Model as OracleModel};
+use crate::common::{assert_close, param_sets};
 use delta_codegen::models::Model;
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{Error, Full, InverseDynamics, Simplified};

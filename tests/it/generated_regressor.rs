@@ -3,9 +3,7 @@
 //! several robots, the joint and mixed entry points agree, and the base
 //! parameters' regressor has full column rank and reproduces `Y phi`.
 
-mod common;
-
-use common::param_sets;
+use crate::common::param_sets;
 use delta_dynamics::base_params::{free_columns, BaseParams};
 use delta_dynamics::cli::FrictionArg;
 use delta_generated::{Full, PaperForm, Simplified};

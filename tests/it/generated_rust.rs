@@ -2,10 +2,8 @@
 //! the same optimised graph, the hand-derived runtime, the oracle, and the
 //! generator's own operation counts.
 
-mod common;
-
-use common::interpreted::Interpreted;
-use common::{assert_close, param_sets};
+use crate::common::interpreted::Interpreted;
+use crate::common::{assert_close, param_sets};
 use delta_codegen::models::Model;
 use delta_codegen::op::Op;
 use delta_codegen::Builder;

@@ -2,11 +2,9 @@
 //! expectations: the Rust of all three models, the C and the Structured
 //! Text for the D3-1200 (`generated/c`, `generated/st`, the exports users copy), a float build with folded
 //! parameters, and the text of `delta ops`. `DELTA_BLESS=1 cargo test --test
-//! golden` rewrites them after an intended change.
+//! it golden` rewrites them after an intended change.
 
-mod common;
-
-use common::golden::check_all;
+use crate::common::golden::check_all;
 use delta_codegen::emit::{File, Float};
 use delta_codegen::models::Model;
 use delta_codegen::signature::Form;

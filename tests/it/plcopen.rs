@@ -4,10 +4,8 @@
 //! program, shown by rebuilding the Structured Text from the XML alone and
 //! running every model's self-test on it with the test interpreter.
 
-mod common;
-
-use common::cli::delta;
-use common::st::{Program, Value};
+use crate::common::cli::delta;
+use crate::common::st::{Program, Value};
 use delta_codegen::emit::st::StBackend;
 use delta_codegen::emit::{plcopen_project, Backend, File, Float, ModelProgram};
 use delta_codegen::models::Model;

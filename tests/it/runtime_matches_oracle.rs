@@ -1,10 +1,8 @@
 //! The hand-derived runtime agrees with the hyper-dual oracle, which
 //! differentiates the Lagrangians exactly as docs/model.md writes them.
 
-mod common;
-
-use common::oracle::{self, Model};
-use common::{assert_close, param_sets};
+use crate::common::oracle::{self, Model};
+use crate::common::{assert_close, param_sets};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{Full, InverseDynamics, Simplified};
 

@@ -2,10 +2,8 @@
 //! power balance, the three-fold symmetry, kinematic round trips, and the
 //! consistency of the rate maps.
 
-mod common;
-
-use common::oracle::{self, Model};
-use common::{assert_close, param_sets};
+use crate::common::oracle::{self, Model};
+use crate::common::{assert_close, param_sets};
 use delta_runtime::kinematics::{
     arm_poses, constraint_residuals, forward_kinematics, inverse_kinematics, joint_to_mixed,
 };

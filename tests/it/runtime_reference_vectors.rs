@@ -1,9 +1,9 @@
 //! The runtime reproduces the independent rigid-body reference (Pinocchio)
 //! and reports its unreachable poses as unreachable.
 
-mod common;
+use crate::common;
 
-use common::assert_close;
+use crate::common::assert_close;
 use delta_runtime::kinematics::{forward_kinematics, inverse_kinematics};
 use delta_runtime::{CartesianState, Error, Full, InverseDynamics, JointState, Simplified};
 

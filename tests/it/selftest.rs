@@ -5,12 +5,10 @@
 //! (LREAL and REAL, the latter in f32 arithmetic) return 0; with one
 //! embedded expected value moved past its bound, they count it.
 
-mod common;
+use crate::common::{GCC_SANITIZED, GCC_STRICT};
 
-use common::{GCC_SANITIZED, GCC_STRICT};
-
-use common::param_sets;
-use common::st::{Program, Value};
+use crate::common::param_sets;
+use crate::common::st::{Program, Value};
 use delta_codegen::builder::write_all;
 use delta_codegen::emit::c::CBackend;
 use delta_codegen::emit::st::StBackend;

@@ -152,8 +152,8 @@ impl ModelGraph {
 }
 
 /// The entry points every model offers: inverse dynamics in each form and
-/// forward dynamics, without and with the external force, the mass matrix
-/// and the energies.
+/// forward dynamics, without and with the external force, the mass matrix,
+/// the energies, and the regressor in the joint and mixed forms.
 pub(crate) fn signatures() -> Vec<Signature> {
     Signature::all()
 }

@@ -1,6 +1,8 @@
 //! Consistent states for translation validation, computed from the geometry
-//! of docs/model.md section 1 alone (the generator does not depend on the
-//! runtime): a platform position drawn at random, inverse kinematics for the
+//! of docs/model.md section 1 by the inverse kinematics written out below
+//! (not the runtime's, which the generator does use elsewhere: a slip in
+//! either then shows up as a disagreement, not as two agreeing errors): a
+//! platform position drawn at random, inverse kinematics for the
 //! angles, random platform velocity and acceleration, and the constraint
 //! maps for the joint rates and accelerations.
 

@@ -8,7 +8,7 @@ pub fn delta(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_delta")).args(args).output().expect("delta runs")
 }
 
-/// Runs `delta torque --impl implementation --model model --input-form
+/// Runs `delta torque --impl implementation --model model --form
 /// form` from `input` to `output`.
 pub fn torque(implementation: &str, model: &str, form: &str, input: &Path, output: &Path) -> Output {
     delta(&[
@@ -17,11 +17,11 @@ pub fn torque(implementation: &str, model: &str, form: &str, input: &Path, outpu
         model,
         "--impl",
         implementation,
-        "--input-form",
+        "--form",
         form,
         "--input",
         input.to_str().unwrap(),
-        "--output",
+        "--out",
         output.to_str().unwrap(),
     ])
 }

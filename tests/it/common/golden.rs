@@ -44,7 +44,7 @@ pub fn check_all(files: &[(PathBuf, String)]) {
     let failures: Vec<String> = files.iter().filter_map(|(p, t)| check(p, t).err()).collect();
     assert!(
         failures.is_empty(),
-        "{}\n{} golden file(s) differ; if the change is intended, run `DELTA_BLESS=1 cargo test --test golden` \
+        "{}\n{} golden file(s) differ; if the change is intended, run `DELTA_BLESS=1 cargo test --test it golden` \
          and commit the files",
         failures.join("\n"),
         failures.len()
