@@ -17,8 +17,9 @@ pub enum Command {
     Torque(TorqueArgs),
     /// Operation counts of a model at each stage of the generator.
     Ops(OpsArgs),
-    /// Generate optimised Rust or C for one or all models.
-    Generate(GenerateArgs),
+    /// Generate optimised Rust, C or Structured Text for one or all models
+    /// (the same as the `delta-generate` tool).
+    Generate(delta_generate::GenerateArgs),
     /// Write a test trajectory (a preset or a TOML spec) as a consistent CSV.
     Trajectory(TrajectoryArgs),
     /// Joint rates and accelerations from a log of joint positions (RTS smoother).
@@ -36,88 +37,6 @@ pub enum Command {
     /// The base parameters of a model: the combinations of masses,
     /// inertias and friction the torques can identify, as formulas.
     BaseParams(BaseParamsArgs),
-}
-
-/// Target language.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Lang {
-    /// Rust, generic over `delta_runtime::Real`.
-    Rust,
-    /// C99.
-    C,
-    /// IEC 61131-3 Structured Text (TwinCAT 3, CODESYS).
-    St,
-}
-
-/// Which models to generate.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ModelsArg {
-    /// M_s.
-    S,
-    /// M_f.
-    F,
-    /// M_fp.
-    Fp,
-    /// All three.
-    All,
-}
-
-/// C scalar type.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum FloatArg {
-    /// `double`.
-    F64,
-    /// `float`.
-    F32,
-}
-
-/// How the generated code computes sines and cosines.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum TrigArg {
-    /// One evaluation of the table kernel gives both (within 1.25 ulp in
-    /// f64 and f32 for |angle| <= 5 pi / 4, libm outside).
-    Poly,
-    /// The math library's sin and cos.
-    Libm,
-}
-
-#[derive(Args, Debug)]
-pub struct GenerateArgs {
-    /// Target language.
-    #[arg(long, value_enum)]
-    pub lang: Lang,
-    /// Which models.
-    #[arg(long, value_enum, default_value = "all")]
-    pub model: ModelsArg,
-    /// Robot parameters (TOML); the D3-1200 when absent. Folded into the code
-    /// with --fold-params; the robot of the C and Structured Text self-test.
-    #[arg(long)]
-    pub params: Option<PathBuf>,
-    /// C scalar type (C only: the Rust is generic over the scalar); f64 when absent.
-    #[arg(long, value_enum)]
-    pub float: Option<FloatArg>,
-    /// Fold the parameters into the code as constants.
-    #[arg(long)]
-    pub fold_params: bool,
-    /// Header-only C: every function `static inline` in `delta_<m>.h`, no .c
-    /// files (C only), so that the caller's compiler can inline them.
-    #[arg(long)]
-    pub c_inline: bool,
-    /// How the joint angles' sines and cosines are computed (Rust and C;
-    /// poly when absent). The Structured Text calls the PLC's SIN and COS.
-    #[arg(long, value_enum)]
-    pub trig: Option<TrigArg>,
-    /// Leave out `delta_<m>_selftest` (C and Structured Text), the function
-    /// that checks a port against the generator's own results.
-    #[arg(long)]
-    pub no_selftest: bool,
-    /// Also write the Structured Text as one PLCopen XML project,
-    /// `delta_dynamics.xml`, for CODESYS and TwinCAT to import (ST only).
-    #[arg(long)]
-    pub plcopen: bool,
-    /// Output directory (created if needed).
-    #[arg(long)]
-    pub out: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -200,6 +119,23 @@ pub enum InputForm {
     Cartesian,
 }
 
+/// The override of the plausibility checks, shared by the commands that
+/// read joint angles.
+#[derive(Args, Clone, Copy, Debug)]
+pub struct PlausibilityArgs {
+    /// Warn instead of refusing joint angles beyond one turn (2 pi rad),
+    /// the check that catches angles in degrees.
+    #[arg(long)]
+    pub no_plausibility: bool,
+}
+
+impl PlausibilityArgs {
+    /// The checks as this command runs them.
+    pub fn checks(self) -> crate::plausible::Plausibility {
+        crate::plausible::Plausibility::new(self.no_plausibility)
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct TorqueArgs {
     /// The model.
@@ -225,6 +161,11 @@ pub struct TorqueArgs {
     /// that the result feeds `delta compare` and `delta simulate` directly.
     #[arg(long)]
     pub keep: bool,
+    /// The torque columns written are PREFIX1, PREFIX2, PREFIX3, and the
+    /// status column `status` (`PREFIX_status` for a prefix other than
+    /// `tau`): with --keep, a name the input already has is refused.
+    #[arg(long, value_name = "PREFIX", default_value = "tau")]
+    pub prefix: String,
     /// Mixed input: the largest constraint residual accepted, relative to
     /// l2^2 (default: the square root of machine epsilon, 1.5e-8). A row
     /// within it but beyond the models' own tolerance is evaluated from its
@@ -236,6 +177,9 @@ pub struct TorqueArgs {
     /// evaluate.
     #[arg(long, value_enum)]
     pub project: Option<Projection>,
+    /// The plausibility checks.
+    #[command(flatten)]
+    pub plausibility: PlausibilityArgs,
 }
 
 /// Which half of a mixed state to keep.
@@ -341,6 +285,9 @@ pub struct SimulateArgs {
     /// Tracking: print the error statistics as JSON.
     #[arg(long)]
     pub json: bool,
+    /// The plausibility checks.
+    #[command(flatten)]
+    pub plausibility: PlausibilityArgs,
 }
 
 /// What an entry point of `delta ops` computes.
@@ -458,6 +405,9 @@ pub struct SmoothArgs {
     /// Robot parameters (TOML); the D3-1200 when absent.
     #[arg(long)]
     pub params: Option<PathBuf>,
+    /// The plausibility checks.
+    #[command(flatten)]
+    pub plausibility: PlausibilityArgs,
 }
 
 /// Which figure `delta plot` draws.
@@ -536,9 +486,17 @@ pub struct IdentifyArgs {
     /// The identified parameters (TOML, a complete parameter file).
     #[arg(long)]
     pub out: PathBuf,
+    /// Write the parameter file even when the fit is not physical (a base
+    /// parameter that must be positive came out zero or negative, or a mass
+    /// or an inertia held at its floor), with a warning.
+    #[arg(long)]
+    pub allow_nonphysical: bool,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
+    /// The plausibility checks.
+    #[command(flatten)]
+    pub plausibility: PlausibilityArgs,
 }
 
 #[derive(Args, Debug)]

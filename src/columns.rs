@@ -15,6 +15,26 @@ pub fn check_follows(file: &dyn std::fmt::Display, line: usize, t: f64, last: Op
     }
 }
 
+/// Says on stderr, in one line, which columns of `file` a command used and
+/// which it read past: a misspelt optional column (`fx` for `hx`) is then
+/// seen, not silently ignored.
+pub fn say_used(file: &dyn std::fmt::Display, used: &[String], past: &[String]) {
+    let mut line = format!("delta: {file}: used {}", used.join(","));
+    if !past.is_empty() {
+        line += &format!("; read past {}", past.join(","));
+    }
+    eprintln!("{line}");
+}
+
+/// That a header about to be written names no column twice (every reader
+/// refuses such a file): `Err` names the file and the column.
+pub fn check_unique(file: &dyn std::fmt::Display, header: &[String]) -> Result<(), String> {
+    match header.iter().enumerate().find(|(k, h)| header[..*k].contains(h)) {
+        Some((_, h)) => Err(format!("{file}: not written: the header would name column '{h}' twice")),
+        None => Ok(()),
+    }
+}
+
 /// A CSV file: its header and its records, cells trimmed.
 #[derive(Clone, Debug)]
 pub struct Columns {
@@ -52,6 +72,17 @@ impl Columns {
             rows.push((line, record.iter().map(str::to_owned).collect()));
         }
         Ok(Columns { file: file.into(), header, rows })
+    }
+
+    /// Says on stderr which columns the command used (the columns at
+    /// `used`) and which it read past.
+    pub fn say_used(&self, used: &[usize]) {
+        let name = |k: &usize| self.header[*k].clone();
+        let past: Vec<usize> = (0..self.header.len()).filter(|k| !used.contains(k)).collect();
+        let mut used = used.to_vec();
+        used.sort_unstable();
+        used.dedup();
+        say_used(&self.file, &used.iter().map(name).collect::<Vec<_>>(), &past.iter().map(name).collect::<Vec<_>>());
     }
 
     /// The name of the file, as errors name it.

@@ -111,6 +111,13 @@ pub fn load(sel: &Selection<'_>) -> Result<Loaded, String> {
         Ok(k) => Some((0..cols.len()).map(|row| cols.number(row, k)).collect::<Result<Vec<_>, _>>()?),
         Err(_) => None,
     };
+    let mut used: Vec<usize> = actual.to_vec();
+    used.extend(sources.iter().filter_map(|(_, s)| if let Source::Columns(k) = s { Some(*k) } else { None }).flatten());
+    if !sel.model.is_empty() {
+        used.extend(state.iter().chain(force.iter().flatten()));
+    }
+    used.extend(cols.index("t", "time").ok());
+    cols.say_used(&used);
     let actual = (0..cols.len()).map(|row| cols.numbers(row, &actual)).collect::<Result<Vec<_>, _>>()?;
     let mut estimates = Vec::new();
     for (name, source) in &sources {

@@ -77,13 +77,14 @@ pub fn sample(rate: f64, p: &Params) -> Result<Samples, String> {
     if !(rate.is_finite() && rate > 0.0) {
         return Err(format!("the sample rate must be a positive number of Hz, not {rate}"));
     }
-    let n = last_index(DURATION, rate, f64::round)?;
-    (0..=n)
-        .map(|k| {
-            let t = k as f64 / rate;
-            Ok((t, checked(p, &state(t), MARGIN, &format!("excitation at t = {t} s"))?))
-        })
-        .collect()
+    let n = last_index(DURATION, rate, f64::floor)?;
+    // As a spec's samples: every k / rate, then the end itself when the
+    // duration is not a whole number of steps (the series ends at rest).
+    let mut times: Vec<f64> = (0..=n).map(|k| k as f64 / rate).collect();
+    if DURATION - times[n] > 1e-9 / rate {
+        times.push(DURATION);
+    }
+    times.into_iter().map(|t| Ok((t, checked(p, &state(t), MARGIN, &format!("excitation at t = {t} s"))?))).collect()
 }
 
 #[cfg(test)]

@@ -75,7 +75,29 @@ pub fn run(args: &IdentifyArgs) -> Result<ExitCode, String> {
     let samples = read_log(args, &nominal)?;
     let base = BaseParams::derive(model.as_ref(), &nominal, &free_columns(args.friction))?;
     let fit = fit(model.as_ref(), &nominal, &base, &samples, &args.input.display().to_string())?;
-    let (identified, warnings) = physical(&nominal, &base, &fit.theta)?;
+    let Physical { params: identified, mut warnings, at_floor } = physical(&nominal, &base, &fit.theta)?;
+    let why = nonphysical(&fit, &base, &at_floor);
+    if !why.is_empty() {
+        let cause = if looks_flipped(&fit) {
+            "most base parameters that must be positive came out negative: are the measured torques' signs flipped? \
+             (docs/model.md: a positive tau_i turns th_i, the angle below the horizontal, downwards; the D3-1200 \
+             at rest needs -4.40 N m on each joint)"
+        } else {
+            "the log may not excite them, or the model may not fit this robot"
+        };
+        let listed = why.iter().take(4).cloned().collect::<Vec<_>>().join("; ");
+        let more = if why.len() > 4 { format!(" (and {} more)", why.len() - 4) } else { String::new() };
+        if !args.allow_nonphysical {
+            return Err(format!(
+                "the fit is not physical, so {} is not written: {listed}{more}; {cause}; --allow-nonphysical writes it anyway",
+                args.out.display()
+            ));
+        }
+        warnings.insert(
+            0,
+            format!("written although the fit is not physical (--allow-nonphysical): {listed}{more}; {cause}"),
+        );
+    }
     // Before and after, both through the regressor (the same arithmetic as
     // the generated torques, to rounding).
     let errors = |p: &Params| -> Result<Vec<[f64; 3]>, String> {
@@ -128,6 +150,8 @@ fn read_log(args: &IdentifyArgs, p: &Params) -> Result<Vec<Sample>, String> {
     if !(force_ix.is_empty() || force_ix.len() == 3) {
         return Err(format!("{file}: line 1: the force columns hx,hy,hz come all three or not at all"));
     }
+    cols.say_used(&[&state_ix[..], &measured_ix[..], &force_ix[..]].concat());
+    let checks = args.plausibility.checks();
     let mut samples = Vec::with_capacity(cols.len());
     for row in 0..cols.len() {
         let line = cols.line(row);
@@ -160,6 +184,11 @@ fn read_log(args: &IdentifyArgs, p: &Params) -> Result<Vec<Sample>, String> {
             bounded(["hx", "hy", "hz"].map(String::from), h, "N")?;
         }
         let t = |k: usize| [values[k], values[k + 1], values[k + 2]];
+        match args.input_form {
+            InputForm::Mixed => checks.angles(&format_args!("{file}: line {line}"), &t(9))?,
+            InputForm::Joint => checks.angles(&format_args!("{file}: line {line}"), &t(0))?,
+            InputForm::Cartesian => {}
+        }
         let state = match args.input_form {
             InputForm::Mixed => MixedState { x: t(0), xd: t(3), xdd: t(6), th: t(9), thd: t(12), thdd: t(15) },
             InputForm::Joint => joint_to_mixed(p, &JointState { th: t(0), thd: t(3), thdd: t(6) })
@@ -366,7 +395,7 @@ fn check_excitation(base: &BaseParams, a: &DMatrix<f64>, file: &str) -> Result<(
 /// their nominal value, inertias and friction non-negative, centres of mass
 /// on their links: a parameter the data push to its bound is held there, and
 /// said in a warning. The geometry, `kr` and `g` are never changed.
-pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<(Params, Vec<String>), String> {
+pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Physical, String> {
     let scale: Vec<f64> = FREE.iter().map(|n| value(nominal, n).abs().max(floor(n))).collect();
     let bounds: Vec<(f64, f64)> = FREE.iter().map(|n| bound(nominal, n)).collect();
     let mut p = *nominal;
@@ -430,7 +459,53 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<(P
         }
     }
     p.validate().map_err(|e| format!("the identified parameters are not valid: {e}"))?;
-    Ok((p, warnings))
+    // A mass held at a thousandth of its nominal value, or an inertia the
+    // nominal robot has held at zero: the data asked for less than nothing.
+    // (A payload, a friction term or an inertia that is zero nominally and
+    // held at zero is a physical value.)
+    let at_floor = FREE
+        .iter()
+        .zip(&held)
+        .filter(|(n, h)| {
+            let shrunk = matches!(**n, "m0" | "m1" | "m2" | "I1" | "I2" | "I3") && value(nominal, n) > 0.0;
+            **h && shrunk && value(&p, n) <= bound(nominal, n).0
+        })
+        .map(|(n, _)| (*n, value(&p, n)))
+        .collect();
+    Ok(Physical { params: p, warnings, at_floor })
+}
+
+/// What [`physical`] found.
+pub struct Physical {
+    /// The parameters.
+    pub params: Params,
+    /// What the refit could not do as asked.
+    pub warnings: Vec<String>,
+    /// The masses and the nominally non-zero inertias the data pushed to
+    /// their physical floor, with the value they are held at.
+    pub at_floor: Vec<(&'static str, f64)>,
+}
+
+/// Why a fit is not physical, for the refusal: base parameters that are
+/// positive for the nominal robot and came out zero or negative, and the
+/// parameters held at their floor. Empty when it is physical.
+fn nonphysical(fit: &Fit, base: &BaseParams, at_floor: &[(&str, f64)]) -> Vec<String> {
+    let mut why: Vec<String> = (0..fit.theta.len())
+        .filter(|&j| fit.nominal[j] > 0.0 && fit.theta[j] <= 0.0)
+        .map(|j| {
+            format!("theta{} = {} is {:.6e} (nominal {:.6e})", j + 1, base.formula(j), fit.theta[j], fit.nominal[j])
+        })
+        .collect();
+    why.extend(at_floor.iter().map(|(n, v)| format!("{n} is held at its floor {v:e}")));
+    why
+}
+
+/// Whether the measured torques look sign-flipped: most of the base
+/// parameters that are positive for the nominal robot came out negative.
+fn looks_flipped(fit: &Fit) -> bool {
+    let positive: Vec<usize> = (0..fit.theta.len()).filter(|&j| fit.nominal[j] > 0.0).collect();
+    let negative = positive.iter().filter(|&&j| fit.theta[j] < 0.0).count();
+    !positive.is_empty() && 2 * negative > positive.len()
 }
 
 /// The physical parameters identification may change.

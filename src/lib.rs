@@ -9,10 +9,10 @@ pub mod columns;
 pub mod compare;
 pub mod error_stats;
 pub mod excitation;
-pub mod generate;
 pub mod identify;
 pub mod ops_report;
 pub mod outputs;
+pub mod plausible;
 pub mod plot;
 pub mod samples;
 pub mod simulate;
@@ -25,3 +25,5 @@ pub mod trajectory_csv;
 
 /// The parameter-file reader, shared with build scripts.
 pub use delta_codegen::params_file;
+/// `delta generate`: its own crate, so that it builds without the rest.
+pub use delta_generate as generate;

@@ -187,6 +187,7 @@ fn errors(data: &Loaded, actual: &str, svg: &mut String) -> Result<(), String> {
 /// paper's Fig. 6 shows its trajectories.
 fn path(cols: &Columns, svg: &mut String) -> Result<(), String> {
     let k: Vec<usize> = ["x", "y", "z"].iter().map(|n| cols.index(n, "the platform path")).collect::<Result<_, _>>()?;
+    cols.say_used(&k);
     let mut points = Vec::with_capacity(cols.len());
     for row in 0..cols.len() {
         if let Some(p) = cols.numbers(row, &[k[0], k[1], k[2]])? {

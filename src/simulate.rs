@@ -78,9 +78,28 @@ fn run_torques(args: &SimulateArgs, params: &Params, friction: &Friction) -> Res
     }
     let input = args.input.as_deref().ok_or("give --input TORQUES.csv (or --track TRAJECTORY.csv)")?;
     let out = args.out.as_deref().ok_or("give --out STATES.csv")?;
-    let initial = args.initial.as_deref().ok_or("give --initial th1,th2,th3,thd1,thd2,thd3")?;
-    let initial = initial_phase(initial)?;
-    let (times, torques) = read_torques(input)?;
+    let log = read_torques(input)?;
+    crate::plausible::time_steps(&input.display(), &log.times);
+    let checks = args.plausibility.checks();
+    let initial = match (args.initial.as_deref(), log.first_state) {
+        (Some(v), _) => {
+            let initial = initial_phase(v)?;
+            checks.angles(&"--initial", &initial.th)?;
+            initial
+        }
+        (None, Some(first)) => {
+            checks.angles(&format_args!("{}: line 2", input.display()), &first.th)?;
+            eprintln!("delta: the initial state is the first row's th1..3, thd1..3 (--initial sets another)");
+            first
+        }
+        (None, None) => {
+            return Err(format!(
+                "give --initial th1,th2,th3,thd1,thd2,thd3 ({} has no th1..3, thd1..3 columns to start from)",
+                input.display()
+            ))
+        }
+    };
+    let (times, torques) = (log.times, log.torques);
     let plant = generated(args.model.model(), &friction.on(params))?;
     // An initial state without a platform pose is an argument error: nothing is written.
     plant
@@ -107,6 +126,11 @@ fn run_tracking(args: &SimulateArgs, params: &Params, friction: &Friction, path:
     };
     let plant_params = friction.on(&plant_params);
     let reference = read_reference(path, args.input_form, params)?;
+    crate::plausible::time_steps(&path.display(), &reference.times);
+    let checks = args.plausibility.checks();
+    for (n, s) in reference.states.iter().enumerate() {
+        checks.angles(&format_args!("{}: line {}", path.display(), n + 2), &s.th)?;
+    }
     let plant = generated(args.model.model(), &plant_params)?;
     let ff: Option<Box<dyn Dynamics>> = feedforward.model().map(|m| generated(m.model(), params)).transpose()?;
     let result = track(plant.as_ref(), ff.as_deref(), &reference, gains, args.substeps)?;
@@ -143,9 +167,11 @@ fn finish(run: &Run, params: &Params, out: &Path) -> Result<ExitCode, String> {
         // The platform through the runtime's kinematics, independent of the
         // generated forward dynamics that produced the joint state.
         let m = joint_to_mixed(params, &js).map_err(|e| format!("t = {}: no platform state: {e}", s.t))?;
-        rows.push((s.t, m));
+        rows.push((s.t, m, s.tau.iter().map(|v| v.to_string()).collect()));
     }
-    write_states(out, &rows)?;
+    // The torques the plant received at each sample, so that the file is a
+    // complete log: `delta identify` and `delta compare` read it as it is.
+    write_states_with(out, &rows, &["tau1".into(), "tau2".into(), "tau3".into()])?;
     Ok(report_stop(run))
 }
 
@@ -175,9 +201,25 @@ fn initial_phase(v: &[f64]) -> Result<Phase, String> {
 /// The columns of a torque file.
 const TORQUE_COLUMNS: [&str; 4] = ["t", "tau1", "tau2", "tau3"];
 
-/// Reads `t, tau1, tau2, tau3` (other columns are read past): at least two
-/// rows, every cell a finite number, `t` strictly increasing.
-pub fn read_torques(path: &Path) -> Result<(Vec<f64>, Vec<[f64; 3]>), String> {
+/// The joint state columns a torque file may also have (a log, or a
+/// `delta torque --keep` output): the first row's are the default initial
+/// state.
+const STATE_COLUMNS: [&str; 6] = ["th1", "th2", "th3", "thd1", "thd2", "thd3"];
+
+/// A torque file as `delta simulate` uses it.
+pub struct TorqueLog {
+    /// Sample times (s), strictly increasing.
+    pub times: Vec<f64>,
+    /// The torques at those times (N m).
+    pub torques: Vec<[f64; 3]>,
+    /// The first row's joint state, when the file has its columns.
+    pub first_state: Option<Phase>,
+}
+
+/// Reads `t, tau1, tau2, tau3` and, when present, the first row's joint
+/// state (other columns are read past, and stderr says which were used): at
+/// least two rows, every cell a finite number, `t` strictly increasing.
+pub fn read_torques(path: &Path) -> Result<TorqueLog, String> {
     let file = path.display();
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -194,6 +236,9 @@ pub fn read_torques(path: &Path) -> Result<(Vec<f64>, Vec<[f64; 3]>), String> {
             _ => return Err(format!("{file}: line 1: column '{name}' appears {} times", found.len())),
         };
     }
+    let state: Option<Vec<usize>> =
+        STATE_COLUMNS.iter().map(|n| header.iter().position(|h| h == n)).collect::<Option<Vec<_>>>();
+    let mut first_state = None;
     let (mut times, mut torques) = (Vec::new(), Vec::new());
     for record in reader.records() {
         let record = record.map_err(|e| format!("{file}: {e}"))?;
@@ -211,13 +256,23 @@ pub fn read_torques(path: &Path) -> Result<(Vec<f64>, Vec<[f64; 3]>), String> {
         };
         let t = cell(index[0])?;
         check_follows(&file, line as usize, t, times.last().copied())?;
+        if let (Some(ks), true) = (&state, times.is_empty()) {
+            let v = ks.iter().map(|&k| cell(k)).collect::<Result<Vec<f64>, String>>()?;
+            first_state = Some(Phase { th: [v[0], v[1], v[2]], thd: [v[3], v[4], v[5]] });
+        }
         times.push(t);
         torques.push([cell(index[1])?, cell(index[2])?, cell(index[3])?]);
     }
     if times.len() < 2 {
         return Err(format!("{file}: {} data rows; a simulation needs at least two", times.len()));
     }
-    Ok((times, torques))
+    let mut used: Vec<usize> = index.to_vec();
+    used.extend(state.iter().flatten());
+    let names = |keep: bool| -> Vec<String> {
+        header.iter().enumerate().filter(|(k, _)| used.contains(k) == keep).map(|(_, h)| h.clone()).collect()
+    };
+    crate::columns::say_used(&file, &names(true), &names(false));
+    Ok(TorqueLog { times, torques, first_state })
 }
 
 /// The reference of the tracking experiment: a trajectory file with `t` and
@@ -261,6 +316,13 @@ pub(crate) fn write_states(path: &Path, rows: &[(f64, MixedState<f64>)]) -> Resu
     write_states_with(path, &rows, &[])
 }
 
+/// The columns [`write_states_with`] writes before its extra ones.
+pub(crate) fn state_columns() -> Vec<&'static str> {
+    let mut header = vec!["t"];
+    header.extend(trajectory_csv::required_columns(InputForm::Mixed));
+    header
+}
+
 /// Writes `t`, the mixed-form columns, then the `extra` columns (cells as
 /// given, one list per row).
 pub(crate) fn write_states_with(
@@ -270,10 +332,10 @@ pub(crate) fn write_states_with(
 ) -> Result<(), String> {
     let file = path.display();
     let err = |e: csv::Error| format!("{file}: cannot write: {e}");
+    let mut header: Vec<String> = state_columns().into_iter().map(String::from).collect();
+    header.extend(extra.iter().cloned());
+    crate::columns::check_unique(&file, &header)?;
     let mut w = csv::Writer::from_path(path).map_err(err)?;
-    let mut header = vec!["t"];
-    header.extend(trajectory_csv::required_columns(InputForm::Mixed));
-    header.extend(extra.iter().map(String::as_str));
     w.write_record(&header).map_err(err)?;
     for (t, m, cells) in rows {
         let values = [m.x, m.xd, m.xdd, m.th, m.thd, m.thdd].concat();

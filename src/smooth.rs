@@ -179,6 +179,12 @@ pub fn run(args: &SmoothArgs) -> Result<ExitCode, String> {
             th[j].push(v[1 + j]);
         }
     }
+    let checks = args.plausibility.checks();
+    for row in 0..cols.len() {
+        let th = [th[0][row], th[1][row], th[2][row]];
+        checks.angles(&format_args!("{file}: line {}", cols.line(row)), &th)?;
+    }
+    crate::plausible::time_steps(&file, &t);
     // Irregular steps are handled; a gap far beyond the typical step is a
     // break in the log, which the smoother would bridge with a guess.
     let mut steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
@@ -203,8 +209,22 @@ pub fn run(args: &SmoothArgs) -> Result<ExitCode, String> {
             args.outlier
         ));
     }
-    // Every other column is passed through as written (measured torques).
-    let pass: Vec<usize> = (0..cols.header().len()).filter(|c| !k.contains(c)).collect();
+    // Every other column is passed through as written (measured torques),
+    // except the state columns written here: the smoothed state replaces a
+    // state the file already had (a simulated or an earlier smoothed log).
+    let written = crate::simulate::state_columns();
+    let replaced: Vec<&String> = cols
+        .header()
+        .iter()
+        .filter(|h| written.contains(&h.as_str()) && !["t", "th1", "th2", "th3"].contains(&h.as_str()))
+        .collect();
+    let pass: Vec<usize> =
+        (0..cols.header().len()).filter(|c| !k.contains(c) && !written.contains(&cols.header()[*c].as_str())).collect();
+    cols.say_used(&k);
+    if !replaced.is_empty() {
+        let names: Vec<&str> = replaced.iter().map(|h| h.as_str()).collect();
+        eprintln!("delta: the smoothed state replaces the file's {}", names.join(","));
+    }
     let mut rows = Vec::with_capacity(t.len());
     for (n, &time) in t.iter().enumerate() {
         let part = |i: usize| [0, 1, 2].map(|j| smoothed[j].states[n][i]);

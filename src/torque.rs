@@ -11,6 +11,9 @@ use std::process::ExitCode;
 pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
     let inputs = [(Some(args.input.as_path()), "--input"), (args.params.as_deref(), "--params")];
     crate::outputs::check_not_an_input(&args.out, &inputs)?;
+    if args.prefix.is_empty() || args.prefix.contains([',', '"', '\n']) {
+        return Err(format!("--prefix must be a column name, not '{}'", args.prefix));
+    }
     let params = crate::params_file::load(args.params.as_deref())?;
     let model: Box<dyn InverseDynamics<f64>> = match (args.implementation, args.model) {
         (ImplArg::Runtime, ModelArg::S) => Box::new(Simplified::new(&params).map_err(|e| e.to_string())?),
@@ -35,6 +38,18 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         return Err(format!("--consistency-tol must be a positive number, not {tol}"));
     }
     let rows = trajectory_csv::read(&args.input, args.input_form)?;
+    let checks = args.plausibility.checks();
+    let angles = match args.input_form {
+        InputForm::Mixed => Some(9),
+        InputForm::Joint => Some(0),
+        InputForm::Cartesian => None,
+    };
+    if let Some(k) = angles {
+        for (n, r) in rows.iter().enumerate() {
+            // Line n + 2: the header is line 1.
+            checks.angles(&format_args!("{}: line {}", args.input.display(), n + 2), &r.values[k..k + 3])?;
+        }
+    }
     let mut outcomes: Vec<Outcome> = Vec::with_capacity(rows.len());
     let mut reported = 0;
     for (n, r) in rows.iter().enumerate() {
@@ -58,7 +73,7 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         outcomes.push(outcome);
     }
     let carried = carried_columns(args, &rows)?;
-    trajectory_csv::write(&args.out, &outcomes, carried.as_ref())?;
+    trajectory_csv::write(&args.out, &outcomes, carried.as_ref(), &args.prefix)?;
     let failed = outcomes.iter().filter(|o| o.is_err()).count();
     if failed == 0 {
         Ok(ExitCode::SUCCESS)
@@ -124,9 +139,19 @@ pub(crate) fn evaluate(model: &dyn InverseDynamics<f64>, form: InputForm, v: &[f
 fn carried_columns(args: &TorqueArgs, rows: &[Row]) -> Result<Option<trajectory_csv::Carried>, String> {
     if args.keep {
         let cols = crate::columns::Columns::read(&args.input)?;
-        // The reader accepts only state, force and time columns, so none
-        // of them clashes with the torque and status columns written after.
         let header = cols.header().to_vec();
+        // Measured torques, or an earlier run's, under the names this run
+        // writes: keeping both would name a column twice.
+        let ours = trajectory_csv::result_columns(&args.prefix);
+        if let Some(name) = header.iter().find(|h| ours.contains(h)) {
+            return Err(format!(
+                "{}: line 1: the input has a column '{name}' already (measured torques, or an earlier run's): \
+                 --prefix names the columns this run writes, e.g. --prefix {}_{}",
+                args.input.display(),
+                args.prefix,
+                args.model.name()
+            ));
+        }
         let cells = (0..cols.len()).map(|r| cols.cells(r).to_vec()).collect();
         return Ok(Some((header, cells)));
     }

@@ -287,10 +287,16 @@ fn sample_plan(
     total: f64,
 ) -> Result<Sampled, String> {
     let n = last_index(total, rate, f64::floor)?;
-    let mut out = Vec::with_capacity(n + 1);
+    // The samples at k / rate, and the end itself when the duration is not
+    // a whole number of steps: the file ends at the last waypoint, at rest,
+    // after its dwell (one shorter step), not up to a step before it.
+    let mut times: Vec<f64> = (0..=n).map(|k| k as f64 / rate).collect();
+    if total - times[n] > 1e-9 / rate {
+        times.push(total);
+    }
+    let mut out = Vec::with_capacity(times.len());
     let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-    for k in 0..=n {
-        let t = k as f64 / rate;
+    for t in times {
         let (cs, jerk) = state_at(spec.waypoints[0].x, segments, t);
         let active: Vec<usize> = (0..segments.len())
             .filter(|&j| t > segments[j].start && t < segments[j].start + segments[j].duration)

@@ -30,33 +30,43 @@ pub struct Row {
     pub t: Option<f64>,
 }
 
-/// Reads every row of `path`. Errors (exit code 2) name the file, the line and
-/// the column.
+/// The rows of a file, and which of its columns they were read from.
+#[derive(Debug, Clone)]
+pub struct Table {
+    /// One per data line.
+    pub rows: Vec<Row>,
+    /// The columns read, in the file's order.
+    pub used: Vec<String>,
+    /// The columns read past (measured torques, a previous run's results,
+    /// anything else the file carries).
+    pub past: Vec<String>,
+}
+
+/// Reads every row of `path`, and says on stderr which columns it used.
+/// Errors (exit code 2) name the file, the line and the column.
 pub fn read(path: &Path, form: InputForm) -> Result<Vec<Row>, String> {
     let text = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-    parse(&path.display().to_string(), &text, form)
+    let table = parse(&path.display().to_string(), &text, form)?;
+    crate::columns::say_used(&path.display(), &table.used, &table.past);
+    Ok(table.rows)
 }
 
 /// Reads every row of `text`, the contents of the file called `file`. Every
 /// error names the file and the line (and the column where there is one).
-pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Vec<Row>, String> {
+/// Columns other than the form's, the force and the time are read past.
+pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Table, String> {
     let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text);
     let header: Vec<String> =
         reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
     let required = required_columns(form);
     let find = |name: &str| header.iter().position(|h| h == name);
+    let (mut used, mut past) = (Vec::new(), Vec::new());
     for (k, h) in header.iter().enumerate() {
-        let known = required.contains(&h.as_str()) || FORCE.contains(&h.as_str()) || TIME.contains(&h.as_str());
-        if !known {
-            return Err(format!(
-                "{file}: line 1, column {}: unknown column '{h}' (expected {})",
-                k + 1,
-                required.join(",")
-            ));
-        }
         if header[..k].contains(h) {
             return Err(format!("{file}: line 1, column {}: column '{h}' appears twice", k + 1));
         }
+        let known = required.contains(&h.as_str()) || FORCE.contains(&h.as_str()) || TIME.contains(&h.as_str());
+        if known { &mut used } else { &mut past }.push(h.clone());
     }
     let mut index = Vec::with_capacity(required.len());
     for name in &required {
@@ -93,7 +103,7 @@ pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Vec<Row>, Strin
         let t = time_index.map(cell).transpose()?;
         rows.push(Row { values, force, t });
     }
-    Ok(rows)
+    Ok(Table { rows, used, past })
 }
 
 /// The outcome of one row.
@@ -115,14 +125,25 @@ pub fn status(outcome: &Outcome) -> &'static str {
 /// one row of cells per outcome.
 pub type Carried = (Vec<String>, Vec<Vec<String>>);
 
-/// Writes `tau1,tau2,tau3,status`, one line per outcome, torques empty when
-/// not ok, after the `carried` input columns (if any).
-pub fn write(path: &Path, outcomes: &[Outcome], carried: Option<&Carried>) -> Result<(), String> {
+/// The columns `write` adds for the torque prefix `prefix`:
+/// `PREFIX1,PREFIX2,PREFIX3` and the status, `status` for the default
+/// prefix `tau` and `PREFIX_status` for any other, so that a second model's
+/// results can sit beside the first's.
+pub fn result_columns(prefix: &str) -> [String; 4] {
+    let status = if prefix == "tau" { "status".to_string() } else { format!("{prefix}_status") };
+    [format!("{prefix}1"), format!("{prefix}2"), format!("{prefix}3"), status]
+}
+
+/// Writes the [`result_columns`] of `prefix`, one line per outcome, torques
+/// empty when not ok, after the `carried` input columns (if any), which
+/// must not share a name with them.
+pub fn write(path: &Path, outcomes: &[Outcome], carried: Option<&Carried>, prefix: &str) -> Result<(), String> {
     let file = path.display();
+    let mut header: Vec<String> = carried.map(|c| c.0.clone()).unwrap_or_default();
+    header.extend(result_columns(prefix));
+    crate::columns::check_unique(&file, &header)?;
     let mut w = csv::Writer::from_path(path).map_err(|e| format!("{file}: cannot write: {e}"))?;
     let err = |e: csv::Error| format!("{file}: cannot write: {e}");
-    let mut header: Vec<String> = carried.map(|c| c.0.clone()).unwrap_or_default();
-    header.extend(["tau1", "tau2", "tau3", "status"].map(String::from));
     w.write_record(&header).map_err(err)?;
     for (k, o) in outcomes.iter().enumerate() {
         let tau = match o {

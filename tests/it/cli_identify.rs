@@ -240,3 +240,37 @@ fn bad_logs_and_files_are_refused_by_name_and_nothing_is_written() {
     let args = ["identify", "--input", log.to_str().unwrap(), "--params", bad.to_str().unwrap(), "--out"];
     assert_refused(&delta(&[&args[..], &[out.to_str().unwrap()]].concat()), &out, "parameter m1", "nominal");
 }
+
+#[test]
+fn sign_flipped_torques_are_refused_as_not_physical_unless_allowed() {
+    let (log, _) = excitation_log("flip-source", 0.0);
+    let rows: Vec<Vec<String>> =
+        std::fs::read_to_string(&log).unwrap().lines().map(|l| l.split(',').map(str::to_owned).collect()).collect();
+    let taus: Vec<usize> =
+        ["tau1", "tau2", "tau3"].iter().map(|n| rows[0].iter().position(|h| h == n).unwrap()).collect();
+    let mut csv = rows[0].join(",") + "\n";
+    for row in &rows[1..] {
+        let cells: Vec<String> = row
+            .iter()
+            .enumerate()
+            .map(|(k, c)| if taus.contains(&k) { (-c.parse::<f64>().unwrap()).to_string() } else { c.clone() })
+            .collect();
+        csv += &(cells.join(",") + "\n");
+    }
+    let flipped = tmp("flipped-log.csv");
+    std::fs::write(&flipped, csv).unwrap();
+    let out = tmp("flipped-identified.toml");
+    let _ = std::fs::remove_file(&out);
+    let args = ["identify", "--model", "f", "--input", flipped.to_str().unwrap(), "--params", NOMINAL];
+    let o = delta(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_refused(&o, &out, "the fit is not physical, so", "flipped torques");
+    assert!(err.contains("is not written: theta") && err.contains("came out negative"), "{err}");
+    assert!(err.contains("are the measured torques' signs flipped?"), "{err}");
+    assert!(err.contains("--allow-nonphysical writes it anyway"), "{err}");
+    // Allowed: the file is written, and the warning says why it is suspect.
+    let o = delta(&[&args[..], &["--out", out.to_str().unwrap(), "--allow-nonphysical"]].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("written although the fit is not physical"));
+    assert!(out.exists());
+}

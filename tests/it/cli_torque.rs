@@ -168,10 +168,11 @@ fn unusable_files_exit_2_naming_file_line_and_column() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("bad.csv: line 3, column 3 ('z'): 'abc' is not a number"), "{}", stderr(&o));
 
-    std::fs::write(&input, "x,y,z,xd,yd,zd,xdd,ydd,zdd,speed\n").unwrap();
+    // A column the form does not use is read past, and stderr says so.
+    std::fs::write(&input, "x,y,z,xd,yd,zd,xdd,ydd,zdd,speed\n0,0,-0.9,0,0,0,0,0,0,3\n").unwrap();
     let o = torque("f", "cartesian", &input, &output);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("column 10: unknown column 'speed'"), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("bad.csv: used x,y,z,xd,yd,zd,xdd,ydd,zdd; read past speed"), "{}", stderr(&o));
 
     let o = torque("f", "cartesian", &tmp("missing.csv"), &output);
     assert_eq!(o.status.code(), Some(2));

@@ -34,10 +34,18 @@ fn check(rows: &[[f64; 19]], rate: f64, what: &str) -> (f64, f64, f64) {
     let h = 1.0 / rate;
     let v3 = |r: &[f64; 19], k: usize| [r[k], r[k + 1], r[k + 2]];
     for (n, r) in rows.iter().enumerate() {
-        assert!((r[0] - n as f64 * h).abs() < 1e-9, "{what}: row {n} at t = {}", r[0]);
         let f = constraint_residuals(&p, v3(r, 1), v3(r, 10));
         assert!(f.iter().all(|f| f.abs() < 1e-12), "{what}: row {n} residuals {f:?}");
     }
+    // Every step is 1 / rate but the last, which ends the file at the end
+    // of the trajectory and may be shorter.
+    let last = rows.len() - 1;
+    for (n, r) in rows[..last].iter().enumerate() {
+        assert!((r[0] - n as f64 * h).abs() < 1e-9, "{what}: row {n} at t = {}", r[0]);
+    }
+    let end = rows[last][0] - rows[last - 1][0];
+    assert!(end > 0.0 && end <= h * (1.0 + 1e-9), "{what}: the last step is {end} s");
+    let rows = if end < h * (1.0 - 1e-9) { &rows[..last] } else { rows };
     // (value column, rate column): positions and velocities, velocities and
     // accelerations, and the same for the joints. The central difference of
     // the values is within the rate's own change over one step of the rate
@@ -238,4 +246,34 @@ fn bad_specs_are_refused_by_name_and_nothing_is_written() {
     let o = delta(&["trajectory", "--out", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("give one of --preset"));
+}
+
+#[test]
+fn every_trajectory_ends_at_its_end_at_rest_at_any_rate() {
+    let spec = tmp("end.toml");
+    // 0.3373... s of motion and dwell: no rate below makes it a whole number of steps.
+    std::fs::write(
+        &spec,
+        "[limits]\nvelocity = 1.0\nacceleration = 10.0\njerk = 250.0\n\n\
+         [[waypoints]]\nx = [0.0, 0.0, -0.9]\n\n\
+         [[waypoints]]\nx = [0.13, -0.07, -0.97]\ndwell = 0.0123\n",
+    )
+    .unwrap();
+    for rate in ["100", "997", "4000"] {
+        for source in ["pick-place", "center", "limits", "excitation", "spec"] {
+            let out = tmp(&format!("end-{source}-{rate}.csv"));
+            let given = if source == "spec" { ["--spec", spec.to_str().unwrap()] } else { ["--preset", source] };
+            let o = delta(&[&["trajectory"][..], &given, &["--rate", rate, "--out", out.to_str().unwrap()]].concat());
+            assert_eq!(o.status.code(), Some(0), "{source} {rate}: {}", String::from_utf8_lossy(&o.stderr));
+            let rows = read(&out);
+            let (before, last) = (rows[rows.len() - 2], rows[rows.len() - 1]);
+            let h = 1.0 / rate.parse::<f64>().unwrap();
+            assert!(last[0] > before[0] && last[0] - before[0] <= h * (1.0 + 1e-9), "{source} {rate}: the last step");
+            assert!(last[4..10].iter().all(|v| v.abs() < 1e-9), "{source} {rate}: not at rest at the end: {last:?}");
+            if source == "spec" {
+                let goal = [0.13, -0.07, -0.97];
+                assert!((0..3).all(|i| (last[1 + i] - goal[i]).abs() < 1e-12), "{rate}: ends at {last:?}");
+            }
+        }
+    }
 }

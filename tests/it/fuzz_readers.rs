@@ -82,9 +82,9 @@ proptest! {
     #[test]
     fn csv_reader_never_panics_and_names_the_line(text in csv_like(), form in forms()) {
         match trajectory_csv::parse(FILE, text.as_bytes(), form) {
-            Ok(rows) => {
+            Ok(table) => {
                 let width = required_columns(form).len();
-                prop_assert!(rows.iter().all(|r| r.values.len() == width));
+                prop_assert!(table.rows.iter().all(|r| r.values.len() == width));
             }
             Err(e) => {
                 prop_assert!(e.starts_with("in.csv: "), "{e}");
@@ -95,7 +95,7 @@ proptest! {
 
     #[test]
     fn valid_csv_is_read_exactly((form, text, rows) in valid_csv()) {
-        let read = trajectory_csv::parse(FILE, text.as_bytes(), form).map_err(TestCaseError::fail)?;
+        let read = trajectory_csv::parse(FILE, text.as_bytes(), form).map_err(TestCaseError::fail)?.rows;
         prop_assert_eq!(read.len(), rows.len());
         for (r, want) in read.iter().zip(&rows) {
             prop_assert_eq!(&r.values, want);

@@ -6,12 +6,14 @@
 
 mod common;
 
+mod cli_chain;
 mod cli_compare;
 mod cli_extreme_rows;
 mod cli_generate;
 mod cli_help;
 mod cli_identify;
 mod cli_ops;
+mod cli_plausibility;
 mod cli_plot;
 mod cli_simulate;
 mod cli_smooth;
