@@ -172,6 +172,12 @@ pub struct TorqueArgs {
     /// joint half.
     #[arg(long, value_name = "REL")]
     pub consistency_tol: Option<f64>,
+    /// Mixed input: the largest disagreement accepted between a row's joint
+    /// rates and accelerations and its platform velocity and acceleration,
+    /// through the rate maps, relative to the constraint's terms (default
+    /// 1e-6).
+    #[arg(long, value_name = "REL")]
+    pub rate_tol: Option<f64>,
     /// Mixed input: recompute the other half of each row's state from the
     /// named half (forward or inverse kinematics and the rate maps), then
     /// evaluate.

@@ -9,7 +9,7 @@ pub enum Error {
     /// The parameter set violates a condition of docs/model.md section 2.
     Params(ParamError),
     /// An input value is NaN, infinite or beyond
-    /// [`crate::state::INPUT_BOUND`] (1e9 in SI units, in the generated code
+    /// [`crate::real::INPUT_BOUND`] (1e9 in SI units, in the generated code
     /// and the hand-derived runtime alike), or the result overflowed.
     InvalidInput,
     /// A mixed-form state whose position and joint angles do not satisfy the

@@ -103,10 +103,21 @@ pub fn all_finite<T: Real>(v: &[T]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// The largest magnitude an input may have, in SI units (m, rad, s, N,
+/// N m): beyond it, as for NaN and the infinities, every entry point of the
+/// generated code and of the hand-derived runtime returns
+/// [`crate::Error::InvalidInput`] before any arithmetic. A billion metres,
+/// radians per second or newton metres is far beyond any delta robot (the
+/// rates near a singular pose stay well below it), and keeps the products
+/// the dynamics form from inputs (at most the fourth power of a position,
+/// the square of a rate over a guarded pivot) from overflow in `float` as
+/// in `double`; the two implementations then refuse the same rows.
+pub const INPUT_BOUND: f64 = 1.0e9;
+
 /// Whether every entry of `v` is a number of magnitude at most
-/// [`crate::state::INPUT_BOUND`] (a NaN fails the comparison).
+/// [`INPUT_BOUND`] (a NaN fails the comparison).
 #[inline]
 pub fn all_bounded<T: Real>(v: &[T]) -> bool {
-    let bound = T::from_f64(crate::state::INPUT_BOUND);
+    let bound = T::from_f64(INPUT_BOUND);
     v.iter().all(|x| x.abs() <= bound)
 }

@@ -2,16 +2,8 @@
 
 use crate::real::{all_bounded, all_finite, Real};
 
-/// The largest magnitude an input may have, in SI units (m, rad, s, N,
-/// N m): beyond it, as for NaN and the infinities, every entry point of the
-/// generated code and of the hand-derived runtime returns
-/// [`crate::Error::InvalidInput`] before any arithmetic. A billion metres,
-/// radians per second or newton metres is far beyond any delta robot (the
-/// rates near a singular pose stay well below it), and keeps the products
-/// the dynamics form from inputs (at most the fourth power of a position,
-/// the square of a rate over a guarded pivot) from overflow in `float` as
-/// in `double`; the two implementations then refuse the same rows.
-pub const INPUT_BOUND: f64 = 1.0e9;
+/// The input bound, defined beside the check that applies it.
+pub use crate::real::INPUT_BOUND;
 
 /// The paper's form: platform position, velocity, acceleration, and the joint
 /// angles, rates and accelerations, all consistent with the constraints.

@@ -77,3 +77,35 @@ fn a_log_in_milliseconds_is_warned_about() {
     );
     assert!(stderr(&o).contains(&want), "{}", stderr(&o));
 }
+
+#[test]
+fn a_mixed_row_whose_rates_disagree_is_inconsistent() {
+    // docs/model.md's rest pose (typed to six digits, so --consistency-tol),
+    // with the platform moving while the joints stand still.
+    let header = "x,y,z,xd,yd,zd,xdd,ydd,zdd,th1,th2,th3,thd1,thd2,thd3,thdd1,thdd2,thdd3\n";
+    let th = "0.405845,0.405845,0.405845";
+    let input = scratch("cli_plausibility", "rates.csv");
+    std::fs::write(
+        &input,
+        format!("{header}0,0,-0.9,0,0,0,0,0,0,{th},0,0,0,0,0,0\n0,0,-0.9,0.1,0,0,0,0,0,{th},0,0,0,0,0,0\n"),
+    )
+    .unwrap();
+    let out = scratch("cli_plausibility", "rates-tau.csv");
+    let args = ["torque", "--model", "f", "--consistency-tol", "1e-6", "--input", input.to_str().unwrap()];
+    let o = delta(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(
+            "delta: row 2: inconsistent: arm 1: thd1 disagrees with the row's other half through the rate map by"
+        ),
+        "{err}"
+    );
+    assert!(err.contains("(relative; accepted: 1e-6); see --rate-tol and --project"), "{err}");
+    let text = std::fs::read_to_string(&out).unwrap();
+    let statuses: Vec<&str> = text.lines().skip(1).map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert_eq!(statuses, ["ok", "inconsistent"]);
+    // A wide enough tolerance accepts the row (the relative residual is at most 1).
+    let o = delta(&[&args[..], &["--out", out.to_str().unwrap(), "--rate-tol", "10"]].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
