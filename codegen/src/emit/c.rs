@@ -231,9 +231,6 @@ impl CBackend {
         invalid.extend(sig.groups().map(|g| format!("!{}", g.name)));
         invalid.push(format!("!{results}"));
         invalid.extend(sig.groups().map(|g| format!("!delta_bounded3({})", g.name)));
-        let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
-        let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
-        let one = self.lit(1.0)?;
         // Check, then compute: each check opens the block of what follows it.
         let mut body: Vec<String> = Vec::new();
         let mut depth = 0usize;
@@ -254,37 +251,7 @@ impl CBackend {
                     ));
                     continue;
                 }
-                Step::Domain(d, v) => {
-                    let v = self.expr(v, 't', Some(sig))?;
-                    let test = match d {
-                        Domain::NonZero => format!("{v} != {zero}"),
-                        Domain::NonNegative => format!("{v} >= {zero}"),
-                        Domain::Unit => format!("{abs}({v}) <= {one}"),
-                    };
-                    (test, Status::Singular)
-                }
-                Step::Finite(js) => {
-                    let tests: Vec<String> =
-                        js.iter().map(|&j| format!("isfinite({})", sig.guards[j].output.to_lowercase())).collect();
-                    (tests.join(" && "), Status::Invalid)
-                }
-                Step::Guard(j) => {
-                    let g = &sig.guards[*j];
-                    let v = g.output.to_lowercase();
-                    let tol = match e.guard_tolerances[*j] {
-                        Some(t) => format!("k->c[{}]", m.coefficients + t),
-                        None => zero.to_string(),
-                    };
-                    let test = match g.test {
-                        Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
-                        Test::AbsAbove => format!("{abs}({v}) > {tol}"),
-                        Test::Above => format!("{v} > {tol}"),
-                        // The tolerance of these guards is stored negated.
-                        Test::AtLeast => format!("{v} >= {tol}"),
-                        Test::Finite => return Err("a finiteness guard outside the results' test".into()),
-                    };
-                    (test, g.status)
-                }
+                check => self.check_test(m, e, check)?,
             };
             let p = pad(depth);
             body.push(format!("{p}if (!({test})) {{"));
@@ -314,27 +281,49 @@ impl CBackend {
         for d in (0..depth).rev() {
             body.push(format!("{}}}", pad(d)));
         }
-        // The failures, one phrase per C code (several statuses can share one).
-        let mut failures: Vec<(&str, Vec<&str>)> = vec![(Status::Invalid.c_name(), vec![Status::Invalid.describe()])];
-        let domain = steps.iter().any(|s| matches!(s, Step::Domain(..))).then_some(Status::Singular);
-        for status in sig.guards.iter().map(|g| g.status).chain(domain) {
-            let (code, what) = (status.c_name(), status.describe());
-            match failures.iter_mut().find(|f| f.0 == code) {
-                Some(f) if !f.1.contains(&what) => f.1.push(what),
-                Some(_) => {}
-                None => failures.push((code, vec![what])),
-            }
-        }
-        let failures: Vec<String> = failures.iter().map(|(c, w)| format!("{c} for {}", w.join(" or "))).collect();
-        let inputs: Vec<String> = sig.groups().map(|g| format!("{}[3]: {}", g.name, g.doc)).collect();
-        let mut doc = wrap(&sig.doc.replace('`', ""), 76);
-        doc.extend(wrap(&format!("{}.", inputs.join("; ")), 76));
-        doc.extend(wrap(&format!("{results}[{n_results}]: {}, written on DELTA_OK only.", sig.results.doc), 76));
-        if let Some((ty, arg, what)) = state {
-            doc.extend(wrap(&format!("{arg}: NULL, or a {ty} that receives the {what} (on DELTA_OK only)."), 76));
-        }
-        doc.extend(wrap(&format!("Returns DELTA_OK, {}.", failures.join(", ")), 76));
+        let doc = function_doc(sig, &steps);
         Ok(FunctionCtx { decl, doc, invalid: invalid.join(" || "), body: body.join("\n        ") })
+    }
+
+    /// The C test of a check step and the status it returns when it fails.
+    fn check_test(&self, m: &ModelProgram, e: &EntryProgram, step: &Step) -> Result<(String, Status), String> {
+        let sig = &e.signature;
+        let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
+        let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
+        Ok(match step {
+            Step::Domain(d, v) => {
+                let v = self.expr(v, 't', Some(sig))?;
+                let test = match d {
+                    Domain::NonZero => format!("{v} != {zero}"),
+                    Domain::NonNegative => format!("{v} >= {zero}"),
+                    Domain::Unit => format!("{abs}({v}) <= {}", self.lit(1.0)?),
+                };
+                (test, Status::Singular)
+            }
+            Step::Finite(js) => {
+                let tests: Vec<String> =
+                    js.iter().map(|&j| format!("isfinite({})", sig.guards[j].output.to_lowercase())).collect();
+                (tests.join(" && "), Status::Invalid)
+            }
+            Step::Guard(j) => {
+                let g = &sig.guards[*j];
+                let v = g.output.to_lowercase();
+                let tol = match e.guard_tolerances[*j] {
+                    Some(t) => format!("k->c[{}]", m.coefficients + t),
+                    None => zero.to_string(),
+                };
+                let test = match g.test {
+                    Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
+                    Test::AbsAbove => format!("{abs}({v}) > {tol}"),
+                    Test::Above => format!("{v} > {tol}"),
+                    // The tolerance of these guards is stored negated.
+                    Test::AtLeast => format!("{v} >= {tol}"),
+                    Test::Finite => return Err("a finiteness guard outside the results' test".into()),
+                };
+                (test, g.status)
+            }
+            Step::Run(_) | Step::Bind(..) => return Err("a step that computes is not a check".into()),
+        })
     }
 
     fn model_files(&self, m: &ModelProgram) -> Result<Vec<File>, String> {
@@ -492,6 +481,34 @@ impl CBackend {
         s += "        }\n    }\n";
         Ok(s)
     }
+}
+
+/// The comment above an entry point's function: what it computes, its
+/// arguments, and its statuses, one phrase per C code (several statuses
+/// can share one).
+fn function_doc(sig: &Signature, steps: &[Step]) -> Vec<String> {
+    let results = sig.results.name;
+    let n_results = sig.outputs_of(OutputKind::Primary).count();
+    let mut failures: Vec<(&str, Vec<&str>)> = vec![(Status::Invalid.c_name(), vec![Status::Invalid.describe()])];
+    let domain = steps.iter().any(|s| matches!(s, Step::Domain(..))).then_some(Status::Singular);
+    for status in sig.guards.iter().map(|g| g.status).chain(domain) {
+        let (code, what) = (status.c_name(), status.describe());
+        match failures.iter_mut().find(|f| f.0 == code) {
+            Some(f) if !f.1.contains(&what) => f.1.push(what),
+            Some(_) => {}
+            None => failures.push((code, vec![what])),
+        }
+    }
+    let failures: Vec<String> = failures.iter().map(|(c, w)| format!("{c} for {}", w.join(" or "))).collect();
+    let inputs: Vec<String> = sig.groups().map(|g| format!("{}[3]: {}", g.name, g.doc)).collect();
+    let mut doc = wrap(&sig.doc.replace('`', ""), 76);
+    doc.extend(wrap(&format!("{}.", inputs.join("; ")), 76));
+    doc.extend(wrap(&format!("{results}[{n_results}]: {}, written on DELTA_OK only.", sig.results.doc), 76));
+    if let Some((ty, arg, what)) = state_type(sig) {
+        doc.extend(wrap(&format!("{arg}: NULL, or a {ty} that receives the {what} (on DELTA_OK only)."), 76));
+    }
+    doc.extend(wrap(&format!("Returns DELTA_OK, {}.", failures.join(", ")), 76));
+    doc
 }
 
 /// The C type, argument name and description of the other half of the

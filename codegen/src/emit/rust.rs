@@ -34,6 +34,62 @@ impl Backend for RustBackend {
 /// The source of one model's module.
 pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
     let ty = format_ident!("{}", type_name(m.model));
+    let doc = type_doc(m)?;
+    let header: String = doc.iter().map(|d| format!("//{d}\n")).collect();
+    let doc_attrs = doc.iter().map(|d| quote! { #[doc = #d] });
+    let (factors, tolerances) = tolerances(m)?;
+    let (fields, constructor) = constructor(m, &ty, &tolerances)?;
+    let mut methods = Vec::new();
+    for e in &m.entries {
+        methods.push(entry_method(e, false, trig)?);
+        if !e.signature.state_groups().is_empty() {
+            methods.push(entry_method(e, true, trig)?);
+        }
+    }
+    let trait_impl = inverse_dynamics_impl(m, &ty)?;
+    let forward_impl = forward_dynamics_impl(m, &ty)?;
+    let regressor_impl = regressor_impl(m, &ty)?;
+
+    let folded_uses = m.folded.as_ref().map(|_| quote! { use delta_runtime::{ParamError, ParamProblem}; });
+    let tokens = quote! {
+        use delta_runtime::geometry::{#(#factors),*};
+        use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, JointState, MixedState, Params, Real};
+        #folded_uses
+
+        #(#doc_attrs)*
+        #[derive(Clone, Copy, Debug)]
+        // Included into the user's crate: an entry point it does not call is
+        // no warning of its.
+        #[allow(dead_code)]
+        pub struct #ty<T> {
+            #fields
+        }
+
+        #[allow(dead_code)]
+        impl<T: Real> #ty<T> {
+            #constructor
+
+            /// The parameters the model was built for.
+            pub fn params(&self) -> &Params {
+                &self.params
+            }
+
+            #(#methods)*
+        }
+
+        #trait_impl
+
+        #forward_impl
+
+        #regressor_impl
+    };
+    let file: syn::File = syn::parse2(tokens).map_err(|e| format!("generated Rust does not parse: {e}"))?;
+    Ok(format!("{header}\n{}", prettyplease::unparse(&file)))
+}
+
+/// The type's documentation, a line each: what it computes, its counts,
+/// and the folded parameters if any.
+fn type_doc(m: &ModelProgram) -> Result<Vec<String>, String> {
     let first = m.first()?;
     let forms: Vec<&str> = m.entries.iter().map(|e| e.signature.name.as_str()).collect();
     let mut doc = vec![
@@ -52,11 +108,12 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
             doc.push(format!(" `{k} = {v:?}`"));
         }
     }
-    let header: String = doc.iter().map(|d| format!("//{d}\n")).collect();
-    let doc_attrs = doc.iter().map(|d| quote! { #[doc = #d] });
+    Ok(doc)
+}
 
-    let n = Literal::usize_unsuffixed(m.coefficients);
-    let n_tol = Literal::usize_unsuffixed(m.tolerances.len());
+/// The geometry factors the guards' tolerances use, and each tolerance: the
+/// runtime's factor for `T` times a parameter-only value.
+fn tolerances(m: &ModelProgram) -> Result<(Vec<proc_macro2::Ident>, Vec<TokenStream>), String> {
     // Each tolerance: the runtime's factor for T times a parameter-only value.
     let tolerances = m
         .tolerances
@@ -75,9 +132,22 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
     let mut used_factors: Vec<&str> = m.tolerances.iter().map(|t| t.0.runtime_fn()).collect();
     used_factors.sort();
     used_factors.dedup();
-    let factors = used_factors.iter().map(|f| format_ident!("{}", f));
+    let factors = used_factors.iter().map(|f| format_ident!("{}", f)).collect();
 
-    let (fields, constructor) = if let Some(values) = &m.folded {
+    Ok((factors, tolerances))
+}
+
+/// The struct's fields and its constructors: `folded()` and a `new` that
+/// accepts only the folded robot, or `new` with `prepare` for parameters
+/// read at run time.
+fn constructor(
+    m: &ModelProgram,
+    ty: &proc_macro2::Ident,
+    tolerances: &[TokenStream],
+) -> Result<(TokenStream, TokenStream), String> {
+    let n = Literal::usize_unsuffixed(m.coefficients);
+    let n_tol = Literal::usize_unsuffixed(m.tolerances.len());
+    Ok(if let Some(values) = &m.folded {
         let get =
             |name: &str| values.iter().find(|(k, _)| k == name).map(|v| v.1).ok_or(format!("no value for {name}"));
         let inits = PARAMS.iter().map(|p| {
@@ -137,54 +207,7 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
                 }
             },
         )
-    };
-
-    let mut methods = Vec::new();
-    for e in &m.entries {
-        methods.push(entry_method(e, false, trig)?);
-        if !e.signature.state_groups().is_empty() {
-            methods.push(entry_method(e, true, trig)?);
-        }
-    }
-    let trait_impl = inverse_dynamics_impl(m, &ty)?;
-    let forward_impl = forward_dynamics_impl(m, &ty)?;
-    let regressor_impl = regressor_impl(m, &ty)?;
-
-    let folded_uses = m.folded.as_ref().map(|_| quote! { use delta_runtime::{ParamError, ParamProblem}; });
-    let tokens = quote! {
-        use delta_runtime::geometry::{#(#factors),*};
-        use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, JointState, MixedState, Params, Real};
-        #folded_uses
-
-        #(#doc_attrs)*
-        #[derive(Clone, Copy, Debug)]
-        // Included into the user's crate: an entry point it does not call is
-        // no warning of its.
-        #[allow(dead_code)]
-        pub struct #ty<T> {
-            #fields
-        }
-
-        #[allow(dead_code)]
-        impl<T: Real> #ty<T> {
-            #constructor
-
-            /// The parameters the model was built for.
-            pub fn params(&self) -> &Params {
-                &self.params
-            }
-
-            #(#methods)*
-        }
-
-        #trait_impl
-
-        #forward_impl
-
-        #regressor_impl
-    };
-    let file: syn::File = syn::parse2(tokens).map_err(|e| format!("generated Rust does not parse: {e}"))?;
-    Ok(format!("{header}\n{}", prettyplease::unparse(&file)))
+    })
 }
 
 /// The Rust name of an entry point: `tau_<form>`, `tau_<form>_with_force`
@@ -229,9 +252,44 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         let a = format_ident!("{}", g.name);
         quote! { #a: &[T; 3] }
     });
-    // Refused before any arithmetic: an input that is NaN, infinite or
-    // beyond the bound, so that no product of inputs overflows and no NaN
-    // reaches a comparison.
+    let prologue = input_bounds(sig);
+    let names = Names::Eval { sig };
+    let body = checked_body(e, &names, trig)?;
+    let uses_k = e.program.eval.any(&|x| matches!(x, Expr::Coef(_)))
+        || (with_state && e.program.state.any(&|x| matches!(x, Expr::Coef(_))));
+    let bind_k = if uses_k {
+        quote! { let k = &self.k; }
+    } else {
+        quote! {}
+    };
+    let (ret, finish) = results(e, with_state, &other, &names, trig)?;
+    Ok(quote! {
+        #[doc = #doc]
+        // Inlined into the caller's loop: one call per control tick, and the
+        // straight-line body then schedules with the caller's state loads.
+        // Where the e-graph proved two terms equal, their difference can
+        // stay as `t - t` (clippy's `eq_op`): the inputs are bounded, so it
+        // is zero.
+        #[inline(always)]
+        #[allow(
+            clippy::approx_constant,
+            clippy::excessive_precision,
+            clippy::neg_cmp_op_on_partial_ord,
+            clippy::eq_op
+        )]
+        pub fn #name(&self, #state_arg #(#args),*) -> #ret {
+            #prologue
+            #bind_k
+            #(#body)*
+            #finish
+        }
+    })
+}
+
+/// The input check that comes before any arithmetic: an input that is NaN,
+/// infinite or beyond the bound is refused, so that no product of inputs
+/// overflows and no NaN reaches a comparison.
+fn input_bounds(sig: &Signature) -> TokenStream {
     let bound = Literal::f64_unsuffixed(super::checks::INPUT_BOUND);
     let within: Vec<TokenStream> = sig
         .groups()
@@ -250,64 +308,70 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
         .collect();
     // `&`, not `&&`: every comparison is evaluated, without a branch of
     // its own, and one branch tests them all (the inputs are plain loads).
-    let prologue = quote! {
+    quote! {
         let bound = T::from_f64(#bound);
         if !(#(#within)&*) {
             return Err(Error::InvalidInput);
         }
+    }
+}
+
+/// The statements of a block, one `let` per temporary, the sines and
+/// cosines through the table kernel with `Trig::Poly`.
+fn statements(b: &Block, names: &Names<'_>, trig: Trig) -> Result<Vec<TokenStream>, String> {
+    let single = |s: &super::elaborate::Stmt| {
+        let t = format_ident!("t{}", s.temp);
+        let v = expr(&s.value, names)?;
+        Ok::<TokenStream, String>(quote! { let #t = #v; })
     };
-    let names = Names::Eval { sig };
-    let statements = |b: &Block| -> Result<Vec<TokenStream>, String> {
-        let single = |s: &super::elaborate::Stmt| {
-            let t = format_ident!("t{}", s.temp);
-            let v = expr(&s.value, &names)?;
-            Ok::<TokenStream, String>(quote! { let #t = #v; })
-        };
-        let lines = b.lines(trig == Trig::Poly);
-        // The first two angles that read no temporary (the joint angles, in
-        // every model) go through one call of the two-angle kernel, at the
-        // place of the first: for `f64` on x86_64 both in the lanes of one
-        // register, in about half the instructions of two calls.
-        let free: Vec<usize> = (0..lines.len())
-            .filter(|&i| matches!(lines[i], Line::SinCos { arg, .. } if !arg.any(&|e| matches!(e, Expr::Temp(_)))))
-            .take(2)
-            .collect();
-        let pair = <[usize; 2]>::try_from(free).ok();
-        let name = |t: Option<usize>| t.map_or(format_ident!("_"), |t| format_ident!("t{t}"));
-        let mut out = Vec::new();
-        for (i, line) in lines.iter().enumerate() {
-            match (*line, pair) {
-                (Line::Single(s), _) => out.push(single(s)?),
-                (Line::SinCos { .. }, Some([_, second])) if i == second => {}
-                (Line::SinCos { arg, sin, cos }, Some([first, second])) if i == first => {
-                    let Line::SinCos { arg: arg_b, sin: sin_b, cos: cos_b } = lines[second] else {
-                        return Err("the second angle of the pair is not a sine-cosine line".to_string());
-                    };
-                    let (ts, tc, a) = (name(sin), name(cos), paren(arg, &names, 0)?);
-                    let (us, uc, b) = (name(sin_b), name(cos_b), paren(arg_b, &names, 0)?);
-                    out.push(quote! { let [(#ts, #tc), (#us, #uc)] = T::sin_cos_poly_pair(#a, #b); });
-                }
-                (Line::SinCos { arg, sin, cos }, _) => {
-                    let (ts, tc, a) = (name(sin), name(cos), paren(arg, &names, 4)?);
-                    out.push(quote! { let (#ts, #tc) = #a.sin_cos_poly(); });
-                }
+    let lines = b.lines(trig == Trig::Poly);
+    // The first two angles that read no temporary (the joint angles, in
+    // every model) go through one call of the two-angle kernel, at the
+    // place of the first: for `f64` on x86_64 both in the lanes of one
+    // register, in about half the instructions of two calls.
+    let free: Vec<usize> = (0..lines.len())
+        .filter(|&i| matches!(lines[i], Line::SinCos { arg, .. } if !arg.any(&|e| matches!(e, Expr::Temp(_)))))
+        .take(2)
+        .collect();
+    let pair = <[usize; 2]>::try_from(free).ok();
+    let name = |t: Option<usize>| t.map_or(format_ident!("_"), |t| format_ident!("t{t}"));
+    let mut out = Vec::new();
+    for (i, line) in lines.iter().enumerate() {
+        match (*line, pair) {
+            (Line::Single(s), _) => out.push(single(s)?),
+            (Line::SinCos { .. }, Some([_, second])) if i == second => {}
+            (Line::SinCos { arg, sin, cos }, Some([first, second])) if i == first => {
+                let Line::SinCos { arg: arg_b, sin: sin_b, cos: cos_b } = lines[second] else {
+                    return Err("the second angle of the pair is not a sine-cosine line".to_string());
+                };
+                let (ts, tc, a) = (name(sin), name(cos), paren(arg, names, 0)?);
+                let (us, uc, b) = (name(sin_b), name(cos_b), paren(arg_b, names, 0)?);
+                out.push(quote! { let [(#ts, #tc), (#us, #uc)] = T::sin_cos_poly_pair(#a, #b); });
+            }
+            (Line::SinCos { arg, sin, cos }, _) => {
+                let (ts, tc, a) = (name(sin), name(cos), paren(arg, names, 4)?);
+                out.push(quote! { let (#ts, #tc) = #a.sin_cos_poly(); });
             }
         }
-        Ok(out)
-    };
-    // Check, then compute: each check returns its error before what follows it runs.
+    }
+    Ok(out)
+}
+
+/// Check, then compute: the plan's steps in order, each check returning
+/// its error before what follows it runs.
+fn checked_body(e: &EntryProgram, names: &Names<'_>, trig: Trig) -> Result<Vec<TokenStream>, String> {
+    let sig = &e.signature;
     let mut body = Vec::new();
-    let steps = super::checks::plan(&e.program, sig)?;
-    for step in &steps {
+    for step in &super::checks::plan(&e.program, sig)? {
         match step {
-            Step::Run(b) => body.extend(statements(b)?),
+            Step::Run(b) => body.extend(statements(b, names, trig)?),
             Step::Bind(name, value) => {
                 let v = format_ident!("out_{}", name.to_lowercase());
-                let value = expr(value, &names)?;
+                let value = expr(value, names)?;
                 body.push(quote! { let #v = #value; });
             }
             Step::Domain(d, value) => {
-                let v = expr(value, &names)?;
+                let v = expr(value, names)?;
                 let ok = match d {
                     Domain::NonZero => quote! { #v != T::zero() },
                     Domain::NonNegative => quote! { #v >= T::zero() },
@@ -330,86 +394,74 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
                     }
                 });
             }
-            Step::Guard(j) => {
-                let g = &sig.guards[*j];
-                let v = format_ident!("out_{}", g.output.to_lowercase());
-                let error = rust_error(g.status, g.arm, &v)?;
-                let tol = match e.guard_tolerances[*j] {
-                    Some(k) => {
-                        let k = Literal::usize_unsuffixed(k);
-                        quote! { self.tol[#k] }
-                    }
-                    None => quote! { T::zero() },
-                };
-                let ok = match g.test {
-                    Test::AbsAtMost => quote! { #v.abs() <= #tol },
-                    Test::AbsAbove => quote! { #v.abs() > #tol },
-                    Test::Above => quote! { #v > #tol },
-                    // The tolerance of these guards is stored negated.
-                    Test::AtLeast => quote! { #v >= #tol },
-                    Test::Finite => return Err("a finiteness guard outside the results' test".into()),
-                };
-                body.push(quote! {
-                    if !(#ok) {
-                        return Err(#error);
-                    }
-                });
-            }
+            Step::Guard(j) => body.push(guard(e, *j)?),
         }
     }
+    Ok(body)
+}
+
+/// The test of guard `j` of the signature, returning its status when it
+/// fails.
+fn guard(e: &EntryProgram, j: usize) -> Result<TokenStream, String> {
+    let g = &e.signature.guards[j];
+    let v = format_ident!("out_{}", g.output.to_lowercase());
+    let error = rust_error(g.status, g.arm, &v)?;
+    let tol = match e.guard_tolerances[j] {
+        Some(k) => {
+            let k = Literal::usize_unsuffixed(k);
+            quote! { self.tol[#k] }
+        }
+        None => quote! { T::zero() },
+    };
+    let ok = match g.test {
+        Test::AbsAtMost => quote! { #v.abs() <= #tol },
+        Test::AbsAbove => quote! { #v.abs() > #tol },
+        Test::Above => quote! { #v > #tol },
+        // The tolerance of these guards is stored negated.
+        Test::AtLeast => quote! { #v >= #tol },
+        Test::Finite => return Err("a finiteness guard outside the results' test".into()),
+    };
+    Ok(quote! {
+        if !(#ok) {
+            return Err(#error);
+        }
+    })
+}
+
+/// The method's return type and its last statements: the results, and with
+/// `with_state` the other half of the state, computed after the guards.
+fn results(
+    e: &EntryProgram,
+    with_state: bool,
+    other: &proc_macro2::Ident,
+    names: &Names<'_>,
+    trig: Trig,
+) -> Result<(TokenStream, TokenStream), String> {
+    let sig = &e.signature;
     let result = |b: &Block, out: &str| -> Result<TokenStream, String> {
         let r = b.results.iter().find(|(n, _)| n == out).ok_or(format!("output {out} missing"))?;
-        expr(&r.1, &names)
+        expr(&r.1, names)
     };
     let results: Vec<_> =
         sig.outputs_of(OutputKind::Primary).map(|o| format_ident!("out_{}", o.name.to_lowercase())).collect();
     let n_results = Literal::usize_unsuffixed(results.len());
-    let uses_k = e.program.eval.any(&|x| matches!(x, Expr::Coef(_)))
-        || (with_state && e.program.state.any(&|x| matches!(x, Expr::Coef(_))));
-    let bind_k = if uses_k {
-        quote! { let k = &self.k; }
-    } else {
-        quote! {}
-    };
-    let (ret, finish) = if with_state {
-        let later = statements(&e.program.state)?;
-        let mut fields = Vec::new();
-        for g in sig.state_groups() {
-            let values = g.slots.iter().map(|n| result(&e.program.state, n)).collect::<Result<Vec<_>, _>>()?;
-            let f = format_ident!("{}", g.name);
-            fields.push(quote! { #f: [#(#values),*] });
-        }
-        (
-            quote! { Result<([T; #n_results], #other<T>), Error> },
-            quote! {
-                #(#later)*
-                Ok(([#(#results),*], #other { #(#fields),* }))
-            },
-        )
-    } else {
-        (quote! { Result<[T; #n_results], Error> }, quote! { Ok([#(#results),*]) })
-    };
-    Ok(quote! {
-        #[doc = #doc]
-        // Inlined into the caller's loop: one call per control tick, and the
-        // straight-line body then schedules with the caller's state loads.
-        // Where the e-graph proved two terms equal, their difference can
-        // stay as `t - t` (clippy's `eq_op`): the inputs are bounded, so it
-        // is zero.
-        #[inline(always)]
-        #[allow(
-            clippy::approx_constant,
-            clippy::excessive_precision,
-            clippy::neg_cmp_op_on_partial_ord,
-            clippy::eq_op
-        )]
-        pub fn #name(&self, #state_arg #(#args),*) -> #ret {
-            #prologue
-            #bind_k
-            #(#body)*
-            #finish
-        }
-    })
+    if !with_state {
+        return Ok((quote! { Result<[T; #n_results], Error> }, quote! { Ok([#(#results),*]) }));
+    }
+    let later = statements(&e.program.state, names, trig)?;
+    let mut fields = Vec::new();
+    for g in sig.state_groups() {
+        let values = g.slots.iter().map(|n| result(&e.program.state, n)).collect::<Result<Vec<_>, _>>()?;
+        let f = format_ident!("{}", g.name);
+        fields.push(quote! { #f: [#(#values),*] });
+    }
+    Ok((
+        quote! { Result<([T; #n_results], #other<T>), Error> },
+        quote! {
+            #(#later)*
+            Ok(([#(#results),*], #other { #(#fields),* }))
+        },
+    ))
 }
 
 /// The runtime error of a failed guard on the value `v`.

@@ -334,8 +334,6 @@ impl StBackend {
         s += &format!("status := {};\n", status(Status::Ok));
         s += &format!("IF NOT ({within}) THEN\n    status := {};\nELSE\n", status(Status::Invalid));
         // Check, then compute: each check opens the branch of what follows it.
-        let zero = self.lit(0.0)?;
-        let one = self.lit(1.0)?;
         let steps = super::checks::plan(&e.program, sig)?;
         let mut depth = 1usize;
         let pad = |depth: usize| "    ".repeat(depth);
@@ -351,38 +349,7 @@ impl StBackend {
                     s += &format!("{}v_{} := {};\n", pad(depth), name.to_lowercase(), self.expr(v, 't', Some(sig))?);
                     continue;
                 }
-                Step::Domain(d, v) => {
-                    let v = self.expr(v, 't', Some(sig))?;
-                    let test = match d {
-                        Domain::NonZero => format!("{v} <> {zero}"),
-                        Domain::NonNegative => format!("{v} >= {zero}"),
-                        Domain::Unit => format!("ABS({v}) <= {one}"),
-                    };
-                    (test, Status::Singular)
-                }
-                Step::Finite(js) => {
-                    let tests: Vec<String> = js
-                        .iter()
-                        .map(|&j| format!("delta_finite(v_{})", sig.guards[j].output.to_lowercase()))
-                        .collect();
-                    (tests.join(" AND "), Status::Invalid)
-                }
-                Step::Guard(j) => {
-                    let g = &sig.guards[*j];
-                    let v = format!("v_{}", g.output.to_lowercase());
-                    let tol = match e.guard_tolerances[*j] {
-                        Some(t) => format!("k.c[{}]", m.coefficients + t),
-                        None => zero.clone(),
-                    };
-                    let test = match g.test {
-                        Test::AbsAtMost => format!("ABS({v}) <= {tol}"),
-                        Test::AbsAbove => format!("ABS({v}) > {tol}"),
-                        Test::Above => format!("{v} > {tol}"),
-                        Test::AtLeast => format!("{v} >= {tol}"),
-                        Test::Finite => return Err("a finiteness guard outside the results' test".into()),
-                    };
-                    (test, g.status)
-                }
+                check => self.check_test(m, e, check)?,
             };
             let p = pad(depth);
             s += &format!("{p}IF NOT ({test}) THEN\n{p}    status := {};\n{p}ELSE\n", self::status(status));
@@ -409,6 +376,46 @@ impl StBackend {
         }
         s += &format!("{name} := status;\nEND_FUNCTION\n");
         Ok(s)
+    }
+
+    /// The Structured Text test of a check step and the status it returns
+    /// when it fails.
+    fn check_test(&self, m: &ModelProgram, e: &EntryProgram, step: &Step) -> Result<(String, Status), String> {
+        let sig = &e.signature;
+        let zero = self.lit(0.0)?;
+        Ok(match step {
+            Step::Domain(d, v) => {
+                let v = self.expr(v, 't', Some(sig))?;
+                let test = match d {
+                    Domain::NonZero => format!("{v} <> {zero}"),
+                    Domain::NonNegative => format!("{v} >= {zero}"),
+                    Domain::Unit => format!("ABS({v}) <= {}", self.lit(1.0)?),
+                };
+                (test, Status::Singular)
+            }
+            Step::Finite(js) => {
+                let tests: Vec<String> =
+                    js.iter().map(|&j| format!("delta_finite(v_{})", sig.guards[j].output.to_lowercase())).collect();
+                (tests.join(" AND "), Status::Invalid)
+            }
+            Step::Guard(j) => {
+                let g = &sig.guards[*j];
+                let v = format!("v_{}", g.output.to_lowercase());
+                let tol = match e.guard_tolerances[*j] {
+                    Some(t) => format!("k.c[{}]", m.coefficients + t),
+                    None => zero,
+                };
+                let test = match g.test {
+                    Test::AbsAtMost => format!("ABS({v}) <= {tol}"),
+                    Test::AbsAbove => format!("ABS({v}) > {tol}"),
+                    Test::Above => format!("{v} > {tol}"),
+                    Test::AtLeast => format!("{v} >= {tol}"),
+                    Test::Finite => return Err("a finiteness guard outside the results' test".into()),
+                };
+                (test, g.status)
+            }
+            Step::Run(_) | Step::Bind(..) => return Err("a step that computes is not a check".into()),
+        })
     }
 
     fn model_file(&self, m: &ModelProgram) -> Result<File, String> {
