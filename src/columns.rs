@@ -26,6 +26,15 @@ pub fn say_used(file: &dyn std::fmt::Display, used: &[String], past: &[String]) 
     eprintln!("{line}");
 }
 
+/// [`say_used`] for the columns at `used` of `header`, in the header's
+/// order, the others read past.
+pub fn say_used_of(file: &dyn std::fmt::Display, header: &[String], used: &[usize]) {
+    let names = |keep: bool| -> Vec<String> {
+        header.iter().enumerate().filter(|(k, _)| used.contains(k) == keep).map(|(_, h)| h.clone()).collect()
+    };
+    say_used(file, &names(true), &names(false));
+}
+
 /// That a header about to be written names no column twice (every reader
 /// refuses such a file): `Err` names the file and the column.
 pub fn check_unique(file: &dyn std::fmt::Display, header: &[String]) -> Result<(), String> {
@@ -77,12 +86,7 @@ impl Columns {
     /// Says on stderr which columns the command used (the columns at
     /// `used`) and which it read past.
     pub fn say_used(&self, used: &[usize]) {
-        let name = |k: &usize| self.header[*k].clone();
-        let past: Vec<usize> = (0..self.header.len()).filter(|k| !used.contains(k)).collect();
-        let mut used = used.to_vec();
-        used.sort_unstable();
-        used.dedup();
-        say_used(&self.file, &used.iter().map(name).collect::<Vec<_>>(), &past.iter().map(name).collect::<Vec<_>>());
+        say_used_of(&self.file, &self.header, used);
     }
 
     /// The name of the file, as errors name it.

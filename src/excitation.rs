@@ -77,7 +77,7 @@ pub fn sample(rate: f64, p: &Params) -> Result<Samples, String> {
     if !(rate.is_finite() && rate > 0.0) {
         return Err(format!("the sample rate must be a positive number of Hz, not {rate}"));
     }
-    let n = last_index(DURATION, rate, f64::floor)?;
+    let n = last_index(DURATION, rate)?;
     // As a spec's samples: every k / rate, then the end itself when the
     // duration is not a whole number of steps (the series ends at rest).
     let mut times: Vec<f64> = (0..=n).map(|k| k as f64 / rate).collect();

@@ -16,13 +16,13 @@ pub use delta_runtime::sample::singularity_margins as margins;
 /// 1.5 GB in memory (a state is 19 numbers) and 4 GB of CSV.
 pub(crate) const MAX_SAMPLES: usize = 10_000_000;
 
-/// The index of the last sample of a trajectory of `duration` seconds at
-/// `rate` Hz (a sample at `t = k / rate` for `k` in `0..=last`), with
-/// `round` choosing how the end is met. Refuses a rate that gives fewer
+/// The index of the last whole step of a trajectory of `duration` seconds
+/// at `rate` Hz (a sample at `t = k / rate` for `k` in `0..=last`; the
+/// samplers add the end itself when it falls between). Refuses a rate that gives fewer
 /// than two samples or more than [`MAX_SAMPLES`], before anything is
 /// allocated.
-pub(crate) fn last_index(duration: f64, rate: f64, round: fn(f64) -> f64) -> Result<usize, String> {
-    let last = round(duration * rate);
+pub(crate) fn last_index(duration: f64, rate: f64) -> Result<usize, String> {
+    let last = (duration * rate).floor();
     if !(last >= 1.0) {
         return Err(format!(
             "the rate {rate} Hz gives one sample over the trajectory's {duration} s: at least two are needed"
@@ -58,14 +58,14 @@ mod tests {
 
     #[test]
     fn a_rate_must_give_between_two_samples_and_the_cap() {
-        assert_eq!(last_index(2.5, 2000.0, f64::floor), Ok(5000));
-        assert_eq!(last_index(12.0, 0.1, f64::round), Ok(1));
-        let few = last_index(12.0, 1e-9, f64::round).unwrap_err();
+        assert_eq!(last_index(2.5, 2000.0), Ok(5000));
+        assert_eq!(last_index(12.0, 0.1), Ok(1));
+        let few = last_index(12.0, 1e-9).unwrap_err();
         assert!(few.contains("gives one sample") && few.contains("12 s"), "{few}");
-        let many = last_index(2.5, 1e9, f64::floor).unwrap_err();
+        let many = last_index(2.5, 1e9).unwrap_err();
         assert!(many.contains("2500000001 samples") && many.contains("lower the rate"), "{many}");
         // The cap counts samples, the last index plus one.
-        assert!(last_index(1.0, MAX_SAMPLES as f64 - 1.0, f64::floor).is_ok());
-        assert!(last_index(1.0, MAX_SAMPLES as f64, f64::floor).is_err());
+        assert!(last_index(1.0, MAX_SAMPLES as f64 - 1.0).is_ok());
+        assert!(last_index(1.0, MAX_SAMPLES as f64).is_err());
     }
 }

@@ -268,10 +268,7 @@ pub fn read_torques(path: &Path) -> Result<TorqueLog, String> {
     }
     let mut used: Vec<usize> = index.to_vec();
     used.extend(state.iter().flatten());
-    let names = |keep: bool| -> Vec<String> {
-        header.iter().enumerate().filter(|(k, _)| used.contains(k) == keep).map(|(_, h)| h.clone()).collect()
-    };
-    crate::columns::say_used(&file, &names(true), &names(false));
+    crate::columns::say_used_of(&file, &header, &used);
     Ok(TorqueLog { times, torques, first_state })
 }
 

@@ -286,7 +286,7 @@ fn sample_plan(
     limits: &[Limits],
     total: f64,
 ) -> Result<Sampled, String> {
-    let n = last_index(total, rate, f64::floor)?;
+    let n = last_index(total, rate)?;
     // The samples at k / rate, and the end itself when the duration is not
     // a whole number of steps: the file ends at the last waypoint, at rest,
     // after its dwell (one shorter step), not up to a step before it.
