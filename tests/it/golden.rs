@@ -1,11 +1,13 @@
 //! The emitted code and the operation-count report, held to checked-in
-//! expectations: the Rust of all three models, the C and the Structured
-//! Text for the D3-1200 (`generated/c`, `generated/st`, the exports users copy), a float build with folded
+//! expectations: the Rust of all three models that `delta-generated`
+//! compiles (`generated/rust`, with the math library's trigonometry too), the
+//! C and the Structured Text for the D3-1200 (`generated/c`, `generated/st`,
+//! the exports users copy), a float build with folded
 //! parameters, and the text of `delta ops`. `DELTA_BLESS=1 cargo test --test
 //! it golden` rewrites them after an intended change.
 
 use crate::common::golden::check_all;
-use delta_codegen::emit::{File, Float};
+use delta_codegen::emit::{File, Float, Trig};
 use delta_codegen::models::Model;
 use delta_codegen::signature::Form;
 use delta_codegen::Builder;
@@ -16,10 +18,14 @@ fn under(dir: &str, files: Vec<File>) -> Vec<(PathBuf, String)> {
     files.into_iter().map(|f| (Path::new(dir).join(f.path), f.text)).collect()
 }
 
+/// The Rust that `delta-generated` compiles: it includes these files rather
+/// than running the generator in a build script.
 #[test]
-fn emitted_rust_matches_its_golden_files() {
+fn checked_in_rust_is_what_the_generator_writes() {
     let (_, files) = Builder::all().rust_files().unwrap();
-    check_all(&under("tests/golden/rust", files));
+    check_all(&under("generated/rust", files));
+    let (_, files) = Builder::all().trig(Trig::Libm).rust_files().unwrap();
+    check_all(&under("generated/rust/libm_trig", files));
 }
 
 #[test]
