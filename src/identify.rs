@@ -25,7 +25,7 @@ use crate::trajectory_csv::required_columns;
 use delta_codegen::emit::checks::INPUT_BOUND;
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
 use delta_runtime::regressor::{standard_values, COLUMNS, STANDARD};
-use delta_runtime::{CartesianState, JointState, MixedState, Params};
+use delta_runtime::{CartesianState, JointState, MixedState, Param, Params};
 use nalgebra::{DMatrix, DVector};
 use serde_json::{json, Value};
 use std::process::ExitCode;
@@ -396,8 +396,8 @@ fn check_excitation(base: &BaseParams, a: &DMatrix<f64>, file: &str) -> Result<(
 /// on their links: a parameter the data push to its bound is held there, and
 /// said in a warning. The geometry, `kr` and `g` are never changed.
 pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Physical, String> {
-    let scale: Vec<f64> = FREE.iter().map(|n| value(nominal, n).abs().max(floor(n))).collect();
-    let bounds: Vec<(f64, f64)> = FREE.iter().map(|n| bound(nominal, n)).collect();
+    let scale: Vec<f64> = FREE.iter().map(|n| nominal.get(*n).abs().max(floor(*n))).collect();
+    let bounds: Vec<(f64, f64)> = FREE.iter().map(|&n| bound(nominal, n)).collect();
     let mut p = *nominal;
     let mut held = vec![false; FREE.len()];
     for _ in 0..100 {
@@ -411,9 +411,8 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Ph
             let name = FREE[cols[k]];
             derivative(base, &p, name, r) * scale[cols[k]]
         });
-        let u = DVector::from_fn(cols.len(), |k, _| {
-            (value(&p, FREE[cols[k]]) - value(nominal, FREE[cols[k]])) / scale[cols[k]]
-        });
+        let u =
+            DVector::from_fn(cols.len(), |k, _| (p.get(FREE[cols[k]]) - nominal.get(FREE[cols[k]])) / scale[cols[k]]);
         let cv = DVector::from_column_slice(&c);
         // Minimum-norm u' with c + J (u' - u) = 0.
         let target = &j * &u - cv;
@@ -421,7 +420,7 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Ph
         let mut clamped = false;
         for (k, &col) in cols.iter().enumerate() {
             let name = FREE[col];
-            let v = value(nominal, name) + next[k] * scale[col];
+            let v = nominal.get(name) + next[k] * scale[col];
             let (lo, hi) = bounds[col];
             let v = if v < lo {
                 clamped = true;
@@ -434,7 +433,7 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Ph
             } else {
                 v
             };
-            set(&mut p, name, v);
+            p.set(name, v);
         }
         if clamped && held.iter().all(|h| *h) {
             break;
@@ -445,7 +444,7 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Ph
         .iter()
         .zip(&held)
         .filter(|(_, h)| **h)
-        .map(|(n, _)| format!("the data push {n} to its bound ({}); it is held there", value(&p, n)))
+        .map(|(n, _)| format!("the data push {n} to its bound ({}); it is held there", p.get(*n)))
         .collect();
     for (j, r) in c.iter().enumerate() {
         if r.abs() > 1e-6 * theta[j].abs().max(1e-9) {
@@ -467,10 +466,11 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Ph
         .iter()
         .zip(&held)
         .filter(|(n, h)| {
-            let shrunk = matches!(**n, "m0" | "m1" | "m2" | "I1" | "I2" | "I3") && value(nominal, n) > 0.0;
-            **h && shrunk && value(&p, n) <= bound(nominal, n).0
+            let shrunk = matches!(**n, Param::M0 | Param::M1 | Param::M2 | Param::I1 | Param::I2 | Param::I3)
+                && nominal.get(**n) > 0.0;
+            **h && shrunk && p.get(**n) <= bound(nominal, **n).0
         })
-        .map(|(n, _)| (*n, value(&p, n)))
+        .map(|(n, _)| (n.name(), p.get(*n)))
         .collect();
     Ok(Physical { params: p, warnings, at_floor })
 }
@@ -509,39 +509,42 @@ fn looks_flipped(fit: &Fit) -> bool {
 }
 
 /// The physical parameters identification may change.
-const FREE: [&str; 15] =
-    ["m0", "m_p", "m1", "a1", "I1", "I3", "m2", "a2", "I2", "fv1", "fv2", "fv3", "fc1", "fc2", "fc3"];
+const FREE: [Param; 15] = [
+    Param::M0,
+    Param::Mp,
+    Param::M1,
+    Param::A1,
+    Param::I1,
+    Param::I3,
+    Param::M2,
+    Param::A2,
+    Param::I2,
+    Param::Fv1,
+    Param::Fv2,
+    Param::Fv3,
+    Param::Fc1,
+    Param::Fc2,
+    Param::Fc3,
+];
 
-/// The scale of a change of `name` when its nominal value is zero.
-fn floor(name: &str) -> f64 {
-    match name {
-        "m0" | "m_p" | "m1" | "m2" => 0.1,
-        "a1" | "a2" => 0.01,
-        "I1" | "I2" | "I3" => 1e-3,
+/// The scale of a change of `p` when its nominal value is zero.
+fn floor(p: Param) -> f64 {
+    match p {
+        Param::M0 | Param::Mp | Param::M1 | Param::M2 => 0.1,
+        Param::A1 | Param::A2 => 0.01,
+        Param::I1 | Param::I2 | Param::I3 => 1e-3,
         _ => 0.1, // friction, N m s/rad or N m
     }
 }
 
-/// The range `name` is held in.
-fn bound(nominal: &Params, name: &str) -> (f64, f64) {
-    match name {
-        "m0" | "m1" | "m2" => (1e-3 * value(nominal, name), f64::INFINITY),
-        "a1" => (0.0, nominal.l1),
-        "a2" => (0.0, nominal.l2),
+/// The range `p` is held in.
+fn bound(nominal: &Params, p: Param) -> (f64, f64) {
+    match p {
+        Param::M0 | Param::M1 | Param::M2 => (1e-3 * nominal.get(p), f64::INFINITY),
+        Param::A1 => (0.0, nominal.l1),
+        Param::A2 => (0.0, nominal.l2),
         _ => (0.0, f64::INFINITY),
     }
-}
-
-fn value(p: &Params, name: &str) -> f64 {
-    delta_runtime::regressor::param_value(p, name).unwrap_or(f64::NAN)
-}
-
-fn set(p: &mut Params, name: &str, v: f64) {
-    let mut values = p.fields().map(|f| f.1);
-    if let Some(k) = p.fields().iter().position(|f| f.0 == name) {
-        values[k] = v;
-    }
-    *p = Params::from_values(values);
 }
 
 /// `K phi(p) - theta`.
@@ -550,7 +553,7 @@ fn residual(base: &BaseParams, p: &Params, theta: &[f64]) -> Vec<f64> {
 }
 
 /// `d (K phi)_row / d name` at `p`.
-fn derivative(base: &BaseParams, p: &Params, name: &str, row: usize) -> f64 {
+fn derivative(base: &BaseParams, p: &Params, name: Param, row: usize) -> f64 {
     STANDARD
         .iter()
         .enumerate()
@@ -563,7 +566,7 @@ fn derivative(base: &BaseParams, p: &Params, name: &str, row: usize) -> f64 {
                 None if s.factor == name => 1.0,
                 None => 0.0,
                 Some((lever, n)) => {
-                    let (f, l) = (value(p, s.factor), value(p, lever));
+                    let (f, l) = (p.get(s.factor), p.get(lever));
                     if s.factor == name {
                         l.powi(n as i32)
                     } else if lever == name {

@@ -1,6 +1,7 @@
 //! Reading robot parameter files (TOML, the keys of docs/model.md section 2): one
 //! reader for the command line and for build scripts ([`crate::Builder::params_file`]).
 
+use delta_runtime::params::Param;
 use delta_runtime::{Params, ParamsFile};
 use std::path::Path;
 
@@ -17,10 +18,10 @@ pub fn load(path: Option<&Path>) -> Result<Params, String> {
 /// line the problem is on.
 pub fn parse(file: &str, text: &str) -> Result<Params, String> {
     let raw: ParamsFile = toml::from_str(text).map_err(|e| describe(file, text, &e))?;
-    let defaulted_i2 = raw.i2.is_none();
+    let defaulted_i2 = raw.given(Param::I2).is_none();
     let params = Params::from(raw);
     params.validate().map_err(|e| {
-        if defaulted_i2 && e.field == "I2" {
+        if defaulted_i2 && e.param == Param::I2 {
             // The file has no I2: name what its default is made of.
             format!("{file}: {e}: the file gives none, and its default m2 l2^2 / 12 is {}", params.i2)
         } else {

@@ -1,5 +1,6 @@
 //! The interface of the generated code, described once: the robot
-//! parameters with their validity rules, the status codes, and for each entry
+//! parameters with their validity rules (the runtime's table, re-exported
+//! here with the name-based lookups the emitters use), the status codes, and for each entry
 //! point its signature (named input groups, tagged outputs, and the guards
 //! that turn outputs into status codes).
 //!
@@ -19,119 +20,35 @@
 
 use std::fmt;
 
-/// What a parameter must satisfy on its own (every parameter must also be finite).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Rule {
-    /// Strictly greater than zero.
-    Positive,
-    /// Zero or greater.
-    NonNegative,
-}
-
-/// One robot parameter (docs/model.md section 2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ParamSpec {
-    /// The docs/model.md name, also the C field and the TOML key (`r_f`, `I1`).
-    pub name: &'static str,
-    /// The field of `delta_runtime::Params` (`r_f`, `i1`).
-    pub field: &'static str,
-    /// Its rule.
-    pub rule: Rule,
-}
-
-const fn param(name: &'static str, field: &'static str, rule: Rule) -> ParamSpec {
-    ParamSpec { name, field, rule }
-}
-
-/// The parameters, in docs/model.md order: the order of `delta_params` in C, of
-/// parameter slices everywhere, and of `delta_runtime::Params::fields`.
-pub const PARAMS: [ParamSpec; 21] = [
-    param("r_f", "r_f", Rule::Positive),
-    param("r_e", "r_e", Rule::NonNegative),
-    param("l1", "l1", Rule::Positive),
-    param("l2", "l2", Rule::Positive),
-    param("a1", "a1", Rule::NonNegative),
-    param("a2", "a2", Rule::NonNegative),
-    param("m0", "m0", Rule::Positive),
-    param("m1", "m1", Rule::Positive),
-    param("m2", "m2", Rule::Positive),
-    param("I1", "i1", Rule::NonNegative),
-    param("I2", "i2", Rule::NonNegative),
-    param("I3", "i3", Rule::NonNegative),
-    param("kr", "kr", Rule::Positive),
-    param("m_p", "m_p", Rule::NonNegative),
-    param("g", "g", Rule::NonNegative),
-    param("fv1", "fv1", Rule::NonNegative),
-    param("fv2", "fv2", Rule::NonNegative),
-    param("fv3", "fv3", Rule::NonNegative),
-    param("fc1", "fc1", Rule::NonNegative),
-    param("fc2", "fc2", Rule::NonNegative),
-    param("fc3", "fc3", Rule::NonNegative),
-];
-
-/// A condition between two parameters.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Relation {
-    /// `first < second`.
-    Below(&'static str, &'static str),
-    /// `first <= second`.
-    AtMost(&'static str, &'static str),
-}
-
-/// The conditions between parameters: the shrunk radius is positive, and the
-/// centres of mass lie on their links.
-pub const RELATIONS: [Relation; 3] =
-    [Relation::Below("r_e", "r_f"), Relation::AtMost("a1", "l1"), Relation::AtMost("a2", "l2")];
+pub use delta_runtime::params::{Param, ParamSpec, Relation, Rule, PARAMS, RELATIONS};
 
 /// The spec of the parameter named `name`.
 pub fn param_spec(name: &str) -> Result<&'static ParamSpec, String> {
-    PARAMS.iter().find(|p| p.name == name).ok_or_else(|| format!("unknown parameter {name}"))
+    Param::from_name(name).map(Param::spec).ok_or_else(|| format!("unknown parameter {name}"))
 }
 
 /// The position of parameter `name` in [`PARAMS`].
 pub fn param_index(name: &str) -> Result<usize, String> {
-    PARAMS.iter().position(|p| p.name == name).ok_or_else(|| format!("unknown parameter {name}"))
+    param_spec(name).map(|s| s.id.index())
 }
 
-use delta_runtime::params::{PARAM_MAX, PARAM_MIN_POSITIVE};
-
-/// Checks named parameter values against [`PARAMS`] and [`RELATIONS`]: every
-/// parameter present once, known, finite, and within its rule.
+/// Checks named parameter values against [`PARAMS`] and [`RELATIONS`]
+/// (through `delta_runtime::Params::validate`, the one place the rules are
+/// applied): every parameter present once, known, finite, and within its
+/// rule.
 pub fn check_params(values: &[(String, f64)]) -> Result<(), String> {
-    for (k, _) in values {
-        param_spec(k)?;
-    }
-    let get = |n: &str| values.iter().find(|(k, _)| k == n).map(|v| v.1).ok_or(format!("parameter {n} is missing"));
-    for p in &PARAMS {
-        if !get(p.name)?.is_finite() {
-            return Err(format!("parameter {} must be a finite number", p.name));
+    let mut given = [None; PARAMS.len()];
+    for (k, v) in values {
+        let slot = &mut given[param_index(k)?];
+        if slot.replace(*v).is_some() {
+            return Err(format!("parameter {k} is given twice"));
         }
     }
-    for p in &PARAMS {
-        let v = get(p.name)?;
-        let range = || format!("parameter {} must lie within 1e-6 (for a length, mass or gear ratio) and 1e6", p.name);
-        if v.abs() > PARAM_MAX {
-            return Err(range());
-        }
-        match p.rule {
-            Rule::Positive if v <= 0.0 => return Err(format!("parameter {} must be greater than zero", p.name)),
-            Rule::Positive if v < PARAM_MIN_POSITIVE => return Err(range()),
-            Rule::NonNegative if v < 0.0 => return Err(format!("parameter {} must not be negative", p.name)),
-            _ => {}
-        }
+    let mut all = [0.0; PARAMS.len()];
+    for (spec, (v, slot)) in PARAMS.iter().zip(given.iter().zip(&mut all)) {
+        *slot = v.ok_or_else(|| format!("parameter {} is missing", spec.name))?;
     }
-    for r in RELATIONS {
-        match r {
-            Relation::Below(a, b) if get(a)? >= get(b)? => {
-                return Err(format!("parameter {a} must be smaller than {b}"));
-            }
-            Relation::AtMost(a, b) if get(a)? > get(b)? => {
-                return Err(format!("parameter {a} must not exceed {b} (the centre of mass lies on its link)"));
-            }
-            _ => {}
-        }
-    }
-    Ok(())
+    delta_runtime::Params::from_values(all).validate().map_err(|e| e.to_string())
 }
 
 /// The outcome of an evaluation, as every backend reports it.

@@ -42,7 +42,7 @@ pub mod vec3;
 
 pub use dynamics::{ForwardDynamics, Full, HandDerived, InverseDynamics, Simplified};
 pub use error::Error;
-pub use params::{ParamError, ParamProblem, Params};
+pub use params::{Param, ParamError, ParamProblem, Params};
 #[cfg(feature = "serde")]
 pub use params_file::ParamsFile;
 pub use real::Real;

@@ -2,63 +2,228 @@
 
 use core::fmt;
 
-/// The geometric and inertial parameters of a delta robot, in SI units.
-///
-/// Field names follow docs/model.md section 2; the inertias `I1`, `I2`, `I3` are
-/// spelled `i1`, `i2`, `i3` here (Rust field style) and `I1`, `I2`, `I3` in
-/// parameter files and error messages.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
+/// Writes the parameter table out as everything that needs it: the
+/// [`Params`] struct, the typed identifiers [`Param`], and [`PARAMS`] (name,
+/// field, unit, rule and parameter-file default of each). Every other list of
+/// parameters (validation, the parameter files, the generator's C and
+/// Structured Text structs, the test robots' fields) is derived from these.
+macro_rules! params {
+    ($(
+        $(#[doc = $doc:literal])+
+        $id:ident $field:ident $name:literal, $unit:literal, $rule:ident, $default:expr;
+    )+) => {
+        /// The geometric and inertial parameters of a delta robot, in SI units.
+        ///
+        /// Field names follow docs/model.md section 2; the inertias `I1`, `I2`,
+        /// `I3` are spelled `i1`, `i2`, `i3` here (Rust field style) and `I1`,
+        /// `I2`, `I3` in parameter files and error messages. [`PARAMS`] is the
+        /// table they come from.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params {
+            $( $(#[doc = $doc])+ pub $field: f64, )+
+        }
+
+        /// A parameter by name, typed: a parameter that does not exist is a
+        /// compile error, not a string that fails at run time.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum Param {
+            $( $(#[doc = $doc])+ $id, )+
+        }
+
+        /// The number of parameters.
+        pub const PARAM_COUNT: usize = [$(stringify!($field)),+].len();
+
+        /// The parameters in docs/model.md order: the order of `delta_params`
+        /// in C and Structured Text, of parameter slices everywhere, and of
+        /// [`Params::fields`].
+        pub const PARAMS: [ParamSpec; PARAM_COUNT] = [$(
+            ParamSpec {
+                id: Param::$id,
+                name: $name,
+                field: stringify!($field),
+                unit: $unit,
+                rule: Rule::$rule,
+                default: $default,
+                doc: concat!($($doc),+),
+            },
+        )+];
+
+        impl Param {
+            /// Every parameter, in [`PARAMS`] order.
+            pub const ALL: [Param; PARAM_COUNT] = [$(Param::$id),+];
+        }
+
+        impl Params {
+            /// The value of parameter `p`.
+            pub const fn get(&self, p: Param) -> f64 {
+                match p { $( Param::$id => self.$field, )+ }
+            }
+
+            /// Sets parameter `p` to `v`.
+            pub fn set(&mut self, p: Param, v: f64) {
+                match p { $( Param::$id => self.$field = v, )+ }
+            }
+
+            /// The values in [`PARAMS`] order.
+            pub const fn values(&self) -> [f64; PARAM_COUNT] {
+                [$(self.$field),+]
+            }
+
+            /// The parameters with the values `v` in [`PARAMS`] order.
+            pub const fn from_values(v: [f64; PARAM_COUNT]) -> Self {
+                let [$($field),+] = v;
+                Params { $($field),+ }
+            }
+        }
+    };
+}
+
+params! {
     /// Radius of the motor circle (m).
-    pub r_f: f64,
+    Rf r_f "r_f", "m", Positive, FileDefault::Required;
     /// Radius of the platform attachment circle (m).
-    pub r_e: f64,
+    Re r_e "r_e", "m", NonNegative, FileDefault::Required;
     /// Active (proximal) link length (m).
-    pub l1: f64,
+    L1 l1 "l1", "m", Positive, FileDefault::Required;
     /// Passive (distal) link length (m).
-    pub l2: f64,
+    L2 l2 "l2", "m", Positive, FileDefault::Required;
     /// Motor axis to the centre of mass of the active link (m).
-    pub a1: f64,
+    A1 a1 "a1", "m", NonNegative, FileDefault::Required;
     /// Elbow to the centre of mass of the passive link (m).
-    pub a2: f64,
+    A2 a2 "a2", "m", NonNegative, FileDefault::Required;
     /// Platform mass, a point mass at the end effector (kg).
-    pub m0: f64,
+    M0 m0 "m0", "kg", Positive, FileDefault::Required;
     /// Active link mass (kg).
-    pub m1: f64,
+    M1 m1 "m1", "kg", Positive, FileDefault::Required;
     /// Passive link mass, both parallel rods together (kg).
-    pub m2: f64,
+    M2 m2 "m2", "kg", Positive, FileDefault::Required;
     /// Active link inertia about its centre of mass, axis parallel to the motor axis (kg m^2).
-    pub i1: f64,
+    I1 i1 "I1", "kg m^2", NonNegative, FileDefault::Required;
     /// Passive link inertia about its centre of mass, perpendicular to the link (kg m^2).
-    pub i2: f64,
+    I2 i2 "I2", "kg m^2", NonNegative, FileDefault::RodInertia;
     /// Motor rotor inertia (kg m^2).
-    pub i3: f64,
+    I3 i3 "I3", "kg m^2", NonNegative, FileDefault::Value(0.0);
     /// Gear reduction ratio (dimensionless).
-    pub kr: f64,
+    Kr kr "kr", "1", Positive, FileDefault::Value(1.0);
     /// Payload, added to the platform mass (kg).
-    pub m_p: f64,
+    Mp m_p "m_p", "kg", NonNegative, FileDefault::Value(0.0);
     /// Gravity (m/s^2), acting along -Z.
-    pub g: f64,
+    G g "g", "m/s^2", NonNegative, FileDefault::Value(9.81);
     /// Viscous friction of joint 1 (N m s/rad): `tau_1 += fv1 thd_1`.
-    pub fv1: f64,
+    Fv1 fv1 "fv1", "N m s/rad", NonNegative, FileDefault::Joint("fv", 0);
     /// Viscous friction of joint 2 (N m s/rad).
-    pub fv2: f64,
+    Fv2 fv2 "fv2", "N m s/rad", NonNegative, FileDefault::Joint("fv", 1);
     /// Viscous friction of joint 3 (N m s/rad).
-    pub fv3: f64,
+    Fv3 fv3 "fv3", "N m s/rad", NonNegative, FileDefault::Joint("fv", 2);
     /// Coulomb friction of joint 1 (N m): `tau_1 += fc1 sign(thd_1)`, with
     /// `sign(0) = 0` (no friction torque at rest).
-    pub fc1: f64,
+    Fc1 fc1 "fc1", "N m", NonNegative, FileDefault::Joint("fc", 0);
     /// Coulomb friction of joint 2 (N m).
-    pub fc2: f64,
+    Fc2 fc2 "fc2", "N m", NonNegative, FileDefault::Joint("fc", 1);
     /// Coulomb friction of joint 3 (N m).
-    pub fc3: f64,
+    Fc3 fc3 "fc3", "N m", NonNegative, FileDefault::Joint("fc", 2);
+}
+
+/// One row of the parameter table.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSpec {
+    /// Its identifier.
+    pub id: Param,
+    /// The docs/model.md name, also the C and Structured Text field, the
+    /// parameter file's key and the name error messages use (`r_f`, `I1`).
+    pub name: &'static str,
+    /// The field of [`Params`] (`r_f`, `i1`).
+    pub field: &'static str,
+    /// Its SI unit.
+    pub unit: &'static str,
+    /// What it must satisfy on its own.
+    pub rule: Rule,
+    /// Its value when a parameter file leaves it out.
+    pub default: FileDefault,
+    /// Its description (the field's documentation).
+    pub doc: &'static str,
+}
+
+/// What a parameter must satisfy on its own (every parameter must also be
+/// finite and at most [`PARAM_MAX`] in magnitude).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// Strictly greater than zero (and at least [`PARAM_MIN_POSITIVE`]).
+    Positive,
+    /// Zero or greater.
+    NonNegative,
+}
+
+/// A parameter's value when a parameter file does not give it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FileDefault {
+    /// The file must give it.
+    Required,
+    /// This value.
+    Value(f64),
+    /// A thin homogeneous rod's, `m2 l2^2 / 12` ([`Params::rod_inertia`]).
+    RodInertia,
+    /// One joint's entry of the per-joint array the file writes under this
+    /// key (`fv = [fv1, fv2, fv3]`); zero when the array is absent.
+    Joint(&'static str, usize),
+}
+
+/// A condition between two parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Relation {
+    /// `first < second`.
+    Below(Param, Param),
+    /// `first <= second`.
+    AtMost(Param, Param),
+}
+
+/// The conditions between parameters: the shrunk radius is positive, and the
+/// centres of mass lie on their links.
+pub const RELATIONS: [Relation; 3] = [
+    Relation::Below(Param::Re, Param::Rf),
+    Relation::AtMost(Param::A1, Param::L1),
+    Relation::AtMost(Param::A2, Param::L2),
+];
+
+impl Param {
+    /// The viscous friction of each joint.
+    pub const FV: [Param; 3] = [Param::Fv1, Param::Fv2, Param::Fv3];
+
+    /// The Coulomb friction of each joint.
+    pub const FC: [Param; 3] = [Param::Fc1, Param::Fc2, Param::Fc3];
+
+    /// Its row of [`PARAMS`].
+    pub const fn spec(self) -> &'static ParamSpec {
+        &PARAMS[self as usize]
+    }
+
+    /// Its docs/model.md name (`r_f`, `I1`).
+    pub const fn name(self) -> &'static str {
+        self.spec().name
+    }
+
+    /// Its position in [`PARAMS`].
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The parameter called `name` (docs/model.md spelling), if there is one.
+    pub fn from_name(name: &str) -> Option<Param> {
+        PARAMS.iter().find(|p| p.name == name).map(|p| p.id)
+    }
+}
+
+impl fmt::Display for Param {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// One violated condition on a parameter set: which field, and what is wrong.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ParamError {
-    /// The field, spelled as in docs/model.md (`r_f`, `I2`, ...).
-    pub field: &'static str,
+    /// The parameter (shown as its docs/model.md name, `r_f`, `I2`, ...).
+    pub param: Param,
     /// The condition it violates.
     pub problem: ParamProblem,
 }
@@ -106,14 +271,14 @@ impl fmt::Display for ParamError {
                 "differs from the value folded into the generated code (generate it again for this robot)"
             }
             ParamProblem::BeyondLink => {
-                if self.field == "a1" {
+                if self.param == Param::A1 {
                     "must not exceed l1 (the centre of mass lies on the active link)"
                 } else {
                     "must not exceed l2 (the centre of mass lies on the passive link)"
                 }
             }
         };
-        write!(f, "parameter {} {}", self.field, what)
+        write!(f, "parameter {} {}", self.param, what)
     }
 }
 
@@ -123,7 +288,7 @@ impl std::error::Error for ParamError {}
 impl Params {
     /// The SIPRO D3-1200 of the paper's Table 1, with docs/model.md's defaults
     /// (`I2 = m2 l2^2 / 12`, `I3 = 0`, `kr = 1`, no payload, `g = 9.81`).
-    pub fn d3_1200() -> Self {
+    pub const fn d3_1200() -> Self {
         let (m2, l2) = (0.39, 0.9);
         Params {
             r_f: 0.25,
@@ -152,99 +317,61 @@ impl Params {
 
     /// Inertia of a homogeneous thin rod about its centre, `m l^2 / 12`: the
     /// default for `I2`.
-    pub fn rod_inertia(m2: f64, l2: f64) -> f64 {
+    pub const fn rod_inertia(m2: f64, l2: f64) -> f64 {
         m2 * l2 * l2 / 12.0
     }
 
     /// The fields in docs/model.md order, with their docs/model.md names.
-    pub fn fields(&self) -> [(&'static str, f64); 21] {
-        [
-            ("r_f", self.r_f),
-            ("r_e", self.r_e),
-            ("l1", self.l1),
-            ("l2", self.l2),
-            ("a1", self.a1),
-            ("a2", self.a2),
-            ("m0", self.m0),
-            ("m1", self.m1),
-            ("m2", self.m2),
-            ("I1", self.i1),
-            ("I2", self.i2),
-            ("I3", self.i3),
-            ("kr", self.kr),
-            ("m_p", self.m_p),
-            ("g", self.g),
-            ("fv1", self.fv1),
-            ("fv2", self.fv2),
-            ("fv3", self.fv3),
-            ("fc1", self.fc1),
-            ("fc2", self.fc2),
-            ("fc3", self.fc3),
-        ]
+    pub fn fields(&self) -> [(&'static str, f64); PARAM_COUNT] {
+        let v = self.values();
+        core::array::from_fn(|k| (PARAMS[k].name, v[k]))
     }
 
-    /// The parameters with the values `v` in the order of [`Params::fields`].
-    pub fn from_values(v: [f64; 21]) -> Self {
-        let [r_f, r_e, l1, l2, a1, a2, m0, m1, m2, i1, i2, i3, kr, m_p, g, fv1, fv2, fv3, fc1, fc2, fc3] = v;
-        Params { r_f, r_e, l1, l2, a1, a2, m0, m1, m2, i1, i2, i3, kr, m_p, g, fv1, fv2, fv3, fc1, fc2, fc3 }
+    /// The value a parameter file that leaves `p` out gives it, from the
+    /// values given for the others (`I2` from `m2` and `l2`); `None` for a
+    /// parameter the file must give.
+    pub fn file_default(&self, p: Param) -> Option<f64> {
+        match p.spec().default {
+            FileDefault::Required => None,
+            FileDefault::Value(v) => Some(v),
+            FileDefault::RodInertia => Some(Self::rod_inertia(self.m2, self.l2)),
+            FileDefault::Joint(..) => Some(0.0),
+        }
     }
 
-    /// Checks every condition of docs/model.md section 2 and returns the first
-    /// violation, naming the field.
+    /// Checks every condition of docs/model.md section 2 ([`PARAMS`]' rules
+    /// and [`RELATIONS`]) and returns the first violation, naming the
+    /// parameter: first any not finite, then any too large, then each rule in
+    /// table order, then the relations.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let err = |field, problem| Err(ParamError { field, problem });
-        for (field, v) in self.fields() {
-            if !v.is_finite() {
-                return err(field, ParamProblem::NotFinite);
+        let err = |param, problem| Err(ParamError { param, problem });
+        let v = self.values();
+        if let Some(p) = Param::ALL.into_iter().find(|p| !v[p.index()].is_finite()) {
+            return err(p, ParamProblem::NotFinite);
+        }
+        if let Some(p) = Param::ALL.into_iter().find(|p| v[p.index()].abs() > PARAM_MAX) {
+            return err(p, ParamProblem::OutOfRange);
+        }
+        for spec in PARAMS.iter().filter(|s| s.rule == Rule::Positive) {
+            let x = v[spec.id.index()];
+            if x <= 0.0 {
+                return err(spec.id, ParamProblem::NotPositive);
+            }
+            if x < PARAM_MIN_POSITIVE {
+                return err(spec.id, ParamProblem::OutOfRange);
             }
         }
-        for (field, v) in self.fields() {
-            if v.abs() > PARAM_MAX {
-                return err(field, ParamProblem::OutOfRange);
+        for spec in PARAMS.iter().filter(|s| s.rule == Rule::NonNegative) {
+            if v[spec.id.index()] < 0.0 {
+                return err(spec.id, ParamProblem::Negative);
             }
         }
-        for (field, v) in [
-            ("r_f", self.r_f),
-            ("l1", self.l1),
-            ("l2", self.l2),
-            ("m0", self.m0),
-            ("m1", self.m1),
-            ("m2", self.m2),
-            ("kr", self.kr),
-        ] {
-            if v <= 0.0 {
-                return err(field, ParamProblem::NotPositive);
+        for r in RELATIONS {
+            match r {
+                Relation::Below(a, b) if self.get(a) >= self.get(b) => return err(a, ParamProblem::NotBelowRf),
+                Relation::AtMost(a, b) if self.get(a) > self.get(b) => return err(a, ParamProblem::BeyondLink),
+                _ => {}
             }
-            if v < PARAM_MIN_POSITIVE {
-                return err(field, ParamProblem::OutOfRange);
-            }
-        }
-        // The last six fields are the friction, none negative either.
-        for (field, v) in [
-            ("r_e", self.r_e),
-            ("a1", self.a1),
-            ("a2", self.a2),
-            ("I1", self.i1),
-            ("I2", self.i2),
-            ("I3", self.i3),
-            ("m_p", self.m_p),
-            ("g", self.g),
-        ]
-        .into_iter()
-        .chain(self.fields().into_iter().skip(15))
-        {
-            if v < 0.0 {
-                return err(field, ParamProblem::Negative);
-            }
-        }
-        if self.r_e >= self.r_f {
-            return err("r_e", ParamProblem::NotBelowRf);
-        }
-        if self.a1 > self.l1 {
-            return err("a1", ParamProblem::BeyondLink);
-        }
-        if self.a2 > self.l2 {
-            return err("a2", ParamProblem::BeyondLink);
         }
         Ok(())
     }
@@ -296,24 +423,24 @@ mod tests {
     #[test]
     fn each_violation_names_its_field() {
         let base = Params::d3_1200();
-        type Case = (fn(&mut Params), &'static str, ParamProblem);
+        type Case = (fn(&mut Params), Param, ParamProblem);
         let cases: [Case; 9] = [
-            (|p| p.l1 = f64::NAN, "l1", ParamProblem::NotFinite),
-            (|p| p.g = f64::INFINITY, "g", ParamProblem::NotFinite),
-            (|p| p.l2 = 0.0, "l2", ParamProblem::NotPositive),
-            (|p| p.m1 = -1.0, "m1", ParamProblem::NotPositive),
-            (|p| p.i2 = -0.1, "I2", ParamProblem::Negative),
-            (|p| p.m_p = -0.1, "m_p", ParamProblem::Negative),
-            (|p| p.r_e = 0.3, "r_e", ParamProblem::NotBelowRf),
-            (|p| p.a1 = 0.5, "a1", ParamProblem::BeyondLink),
-            (|p| p.kr = 0.0, "kr", ParamProblem::NotPositive),
+            (|p| p.l1 = f64::NAN, Param::L1, ParamProblem::NotFinite),
+            (|p| p.g = f64::INFINITY, Param::G, ParamProblem::NotFinite),
+            (|p| p.l2 = 0.0, Param::L2, ParamProblem::NotPositive),
+            (|p| p.m1 = -1.0, Param::M1, ParamProblem::NotPositive),
+            (|p| p.i2 = -0.1, Param::I2, ParamProblem::Negative),
+            (|p| p.m_p = -0.1, Param::Mp, ParamProblem::Negative),
+            (|p| p.r_e = 0.3, Param::Re, ParamProblem::NotBelowRf),
+            (|p| p.a1 = 0.5, Param::A1, ParamProblem::BeyondLink),
+            (|p| p.kr = 0.0, Param::Kr, ParamProblem::NotPositive),
         ];
-        for (mutate, field, problem) in cases {
+        for (mutate, param, problem) in cases {
             let mut p = base;
             mutate(&mut p);
-            assert_eq!(p.validate(), Err(ParamError { field, problem }));
+            assert_eq!(p.validate(), Err(ParamError { param, problem }));
         }
-        let msg = ParamError { field: "r_e", problem: ParamProblem::NotBelowRf }.to_string();
+        let msg = ParamError { param: Param::Re, problem: ParamProblem::NotBelowRf }.to_string();
         assert_eq!(msg, "parameter r_e must be smaller than r_f");
     }
 }

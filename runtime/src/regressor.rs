@@ -23,7 +23,7 @@
 //! ```
 
 use crate::error::Error;
-use crate::params::Params;
+use crate::params::{Param, Params};
 use crate::real::Real;
 use crate::state::{JointState, MixedState};
 
@@ -42,59 +42,54 @@ pub trait Regressor<T: Real> {
 pub const COLUMNS: usize = 17;
 
 /// One standard parameter: a product `factor * lever^power` of physical
-/// parameters, spelled with the names of docs/model.md section 2.
+/// parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StandardParam {
     /// How it is written: `m1 a1^2`, `I3 kr^2`, `fv2`.
     pub name: &'static str,
     /// The parameter the product is linear in (a mass, an inertia, a friction coefficient).
-    pub factor: &'static str,
+    pub factor: Param,
     /// The lever or gear ratio it is multiplied by, and its power (`None`: the factor alone).
-    pub lever: Option<(&'static str, u32)>,
+    pub lever: Option<(Param, u32)>,
 }
 
-const fn sp(name: &'static str, factor: &'static str, lever: Option<(&'static str, u32)>) -> StandardParam {
+const fn sp(name: &'static str, factor: Param, lever: Option<(Param, u32)>) -> StandardParam {
     StandardParam { name, factor, lever }
 }
 
 /// The standard parameters, in the regressor's column order.
 pub const STANDARD: [StandardParam; COLUMNS] = [
-    sp("m0", "m0", None),
-    sp("m_p", "m_p", None),
-    sp("m1", "m1", None),
-    sp("m1 a1", "m1", Some(("a1", 1))),
-    sp("m1 a1^2", "m1", Some(("a1", 2))),
-    sp("I1", "I1", None),
-    sp("I3 kr^2", "I3", Some(("kr", 2))),
-    sp("m2", "m2", None),
-    sp("m2 a2", "m2", Some(("a2", 1))),
-    sp("m2 a2^2", "m2", Some(("a2", 2))),
-    sp("I2", "I2", None),
-    sp("fv1", "fv1", None),
-    sp("fv2", "fv2", None),
-    sp("fv3", "fv3", None),
-    sp("fc1", "fc1", None),
-    sp("fc2", "fc2", None),
-    sp("fc3", "fc3", None),
+    sp("m0", Param::M0, None),
+    sp("m_p", Param::Mp, None),
+    sp("m1", Param::M1, None),
+    sp("m1 a1", Param::M1, Some((Param::A1, 1))),
+    sp("m1 a1^2", Param::M1, Some((Param::A1, 2))),
+    sp("I1", Param::I1, None),
+    sp("I3 kr^2", Param::I3, Some((Param::Kr, 2))),
+    sp("m2", Param::M2, None),
+    sp("m2 a2", Param::M2, Some((Param::A2, 1))),
+    sp("m2 a2^2", Param::M2, Some((Param::A2, 2))),
+    sp("I2", Param::I2, None),
+    sp("fv1", Param::Fv1, None),
+    sp("fv2", Param::Fv2, None),
+    sp("fv3", Param::Fv3, None),
+    sp("fc1", Param::Fc1, None),
+    sp("fc2", Param::Fc2, None),
+    sp("fc3", Param::Fc3, None),
 ];
 
 /// The parameters a lever stands for: set to zero when a column is read off
 /// the torques (they only multiply the factors).
-pub const LEVERS: [&str; 3] = ["a1", "a2", "kr"];
-
-/// The value of parameter `name` (docs/model.md spelling) in `p`.
-pub fn param_value(p: &Params, name: &str) -> Option<f64> {
-    p.fields().iter().find(|f| f.0 == name).map(|f| f.1)
-}
+pub const LEVERS: [Param; 3] = [Param::A1, Param::A2, Param::Kr];
 
 impl StandardParam {
     /// Its value for the parameters `p`.
     pub fn value(&self, p: &Params) -> f64 {
-        let factor = param_value(p, self.factor).unwrap_or(f64::NAN);
+        let factor = p.get(self.factor);
         match self.lever {
             None => factor,
             Some((lever, power)) => {
-                let l = param_value(p, lever).unwrap_or(f64::NAN);
+                let l = p.get(lever);
                 (0..power).fold(factor, |acc, _| acc * l)
             }
         }
@@ -117,10 +112,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_name_is_a_parameter_and_values_multiply_out() {
+    fn every_lever_is_a_lever_and_values_multiply_out() {
         let p = Params { kr: 3.0, i3: 0.01, ..Params::d3_1200() }.with_friction([0.1, 0.2, 0.3], [1.0, 2.0, 3.0]);
         for s in STANDARD {
-            assert!(param_value(&p, s.factor).is_some(), "{}", s.name);
+            assert!(!LEVERS.contains(&s.factor), "{}", s.name);
             if let Some((lever, _)) = s.lever {
                 assert!(LEVERS.contains(&lever), "{}", s.name);
             }

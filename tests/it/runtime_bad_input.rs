@@ -10,7 +10,7 @@ use delta_runtime::{
 #[test]
 fn invalid_parameters_are_rejected_at_construction() {
     let p = Params { l2: -1.0, ..Params::d3_1200() };
-    let want = Error::Params(ParamError { field: "l2", problem: ParamProblem::NotPositive });
+    let want = Error::Params(ParamError { param: delta_runtime::Param::L2, problem: ParamProblem::NotPositive });
     assert_eq!(Full::<f64>::new(&p).err(), Some(want));
     assert_eq!(Simplified::<f64>::new(&p).err(), Some(want));
     let p = Params { i1: f64::NAN, ..Params::d3_1200() };

@@ -50,7 +50,7 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
     let forward_impl = forward_dynamics_impl(m, &ty)?;
     let regressor_impl = regressor_impl(m, &ty)?;
 
-    let folded_uses = m.folded.as_ref().map(|_| quote! { use delta_runtime::{ParamError, ParamProblem}; });
+    let folded_uses = m.folded.as_ref().map(|_| quote! { use delta_runtime::{Param, ParamError, ParamProblem}; });
     let tokens = quote! {
         use delta_runtime::geometry::{#(#factors),*};
         use delta_runtime::{CartesianState, Error, ForwardDynamics, InverseDynamics, JointState, MixedState, Params, Real};
@@ -175,9 +175,9 @@ fn constructor(
                 pub fn new(params: &Params) -> Result<Self, Error> {
                     params.validate()?;
                     let model = Self::folded();
-                    for ((field, want), (_, got)) in model.params.fields().into_iter().zip(params.fields()) {
-                        if want != got {
-                            return Err(Error::Params(ParamError { field, problem: ParamProblem::NotFolded }));
+                    for param in Param::ALL {
+                        if model.params.get(param) != params.get(param) {
+                            return Err(Error::Params(ParamError { param, problem: ParamProblem::NotFolded }));
                         }
                     }
                     Ok(model)

@@ -2,6 +2,7 @@
 
 use super::Symbols;
 use crate::dsl::{Expr, Vec3};
+use delta_runtime::params::Param as P;
 
 /// `sqrt(3) / 2`.
 const SQRT3_2: f64 = 0.866_025_403_784_438_6;
@@ -24,8 +25,8 @@ pub fn tangential<'c>(s: &Symbols<'c>, i: usize) -> Vec3<'c> {
 
 /// The shrunk elbow `j'_i = (r + l1 cos th_i) e_r,i - l1 sin th_i e_z`, with `r = r_f - r_e`.
 pub fn elbow<'c>(s: &Symbols<'c>, i: usize) -> Vec3<'c> {
-    let r = s.p("r_f") - s.p("r_e");
-    let l1 = s.p("l1");
+    let r = s.p(P::Rf) - s.p(P::Re);
+    let l1 = s.p(P::L1);
     let er = radial(s, i);
     let rho = r + l1 * s.th[i].cos();
     Vec3::new(rho * er.x, rho * er.y, -(l1 * s.th[i].sin()))
@@ -37,6 +38,6 @@ pub fn elbow<'c>(s: &Symbols<'c>, i: usize) -> Vec3<'c> {
 /// section 6); the half makes `dF_i/dx = x - j'_i` exactly, so the Jacobian
 /// carries no factor 2 into the solve.
 pub fn constraints<'c>(s: &Symbols<'c>) -> [Expr<'c>; 3] {
-    let l2 = s.p("l2");
+    let l2 = s.p(P::L2);
     std::array::from_fn(|i| 0.5 * ((s.x - elbow(s, i)).norm2() - l2 * l2))
 }

@@ -22,6 +22,7 @@ use crate::mechanics::{
     Factorized, Known,
 };
 use crate::signature::{self as sig, Form, Group, Kind, Signature};
+use delta_runtime::params::Param as P;
 use std::collections::HashMap;
 
 /// A transformation of the derived equations before the form's kinematics
@@ -199,14 +200,14 @@ fn constraint_rates(ctx: &Ctx, st: &Leaves<'_>, eq: &Equations) -> [Id; 3] {
 
 /// The powers of the lengths that the guards scale their thresholds by.
 fn scales(sym: &Symbols<'_>) -> Named {
-    let l2 = sym.p("l2");
-    let l1 = sym.p("l1");
+    let l2 = sym.p(P::L2);
+    let l1 = sym.p(P::L1);
     vec![
         ("l2_sq".into(), (l2 * l2).id()),
         ("l2_3".into(), (l2 * l2 * l2).id()),
         ("l2_4".into(), (l2 * l2 * l2 * l2).id()),
         ("l1_l2".into(), (l1 * l2).id()),
-        ("reach_8".into(), (l1 + sym.p("r_f") - sym.p("r_e")).powi(8).id()),
+        ("reach_8".into(), (l1 + sym.p(P::Rf) - sym.p(P::Re)).powi(8).id()),
     ]
 }
 
@@ -215,7 +216,7 @@ fn scales(sym: &Symbols<'_>) -> Named {
 /// Jacobian so that they share its entries: with the constraints halved,
 /// `dF_i/dx = x - j'_i` identically.
 fn mixed_form(ctx: &Ctx, sym: &Symbols<'_>, eq: Equations, named: &mut Named) -> FormEquations {
-    let l2 = sym.p("l2");
+    let l2 = sym.p(P::L2);
     for i in 0..3 {
         let d = rod(ctx, &eq.phi[i]);
         named.push((name("F", i), (d.norm2() - l2 * l2).id()));
@@ -297,7 +298,7 @@ fn joint_form(
 ) -> Result<FormEquations, String> {
     let (sym, x, xd, xdd) = (&st.sym, st.sym.x, st.sym.xd, st.xdd);
     let (thd, thdd) = (st.sym.thd, st.thdd);
-    let l1 = sym.p("l1");
+    let l1 = sym.p(P::L1);
     let fk = kinematics::forward(sym);
     let pos = fk.x;
     named.push(("gram_z".into(), fk.denominator.id()));
@@ -421,7 +422,7 @@ fn joint_torques(
     let (sym, thd) = (&st.sym, st.sym.thd);
     Ok(std::array::from_fn(|i| {
         let rate = ctx.expr(map.get(&thd[i].id()).copied().unwrap_or(thd[i].id()));
-        let friction = sym.p(&name("fv", i)) * rate + sym.p(&name("fc", i)) * rate.sign();
+        let friction = sym.p(P::FV[i]) * rate + sym.p(P::FC[i]) * rate.sign();
         (ctx.expr(rigid[i]) + friction).id()
     }))
 }
@@ -458,9 +459,9 @@ fn kind_outputs(
             named.push(("potential".into(), e[1]));
         }
         Kind::Regressor => {
-            let ids: HashMap<&str, Id> = PARAMS.iter().map(|&n| (n, ctx.param(n).id())).collect();
+            let ids = P::ALL.map(|p| ctx.param(p.name()).id());
             let y = ctx
-                .with_graph(|g| regressor(g, tau, |n| ids[n]))
+                .with_graph(|g| regressor(g, tau, |p| ids[p.index()]))
                 .map_err(|e| format!("{}: {model}: {e}", signature.name))?;
             for (i, row) in y.iter().enumerate() {
                 for (k, v) in row.iter().enumerate() {
@@ -523,9 +524,9 @@ fn forward(
         named.push((format!("acc{}", i + 1), acc[i]));
     }
     // A parameter-only inertia: what the pivots are measured against.
-    let (l1, kr) = (sym.p("l1"), sym.p("kr"));
-    let masses = sym.p("m0") + sym.p("m_p") + sym.p("m1") + sym.p("m2");
-    let inertia = masses * l1 * l1 + sym.p("I1") + sym.p("I2") + sym.p("I3") * kr * kr;
+    let (l1, kr) = (sym.p(P::L1), sym.p(P::Kr));
+    let masses = sym.p(P::M0) + sym.p(P::Mp) + sym.p(P::M1) + sym.p(P::M2);
+    let inertia = masses * l1 * l1 + sym.p(P::I1) + sym.p(P::I2) + sym.p(P::I3) * kr * kr;
     named.push(("inertia".into(), inertia.id()));
 }
 
@@ -538,10 +539,10 @@ fn forward(
 /// `Y phi` equals the torques is checked numerically by the tests, on
 /// consistent states of several robots (the graph's own sample points are
 /// not states, and M_fp's arc sine is undefined at most of them).
-fn regressor(g: &mut Graph, tau: [Id; 3], param: impl Fn(&str) -> Id) -> Result<[[Id; 17]; 3], String> {
+fn regressor(g: &mut Graph, tau: [Id; 3], param: impl Fn(P) -> Id) -> Result<[[Id; 17]; 3], String> {
     use delta_runtime::regressor::{COLUMNS, LEVERS, STANDARD};
     let zero = g.constant(0.0);
-    let levers: HashMap<Id, Id> = LEVERS.iter().map(|l| (param(l), zero)).collect();
+    let levers: HashMap<Id, Id> = LEVERS.iter().map(|&l| (param(l), zero)).collect();
     let factors: Vec<Id> = STANDARD.iter().map(|s| param(s.factor)).collect();
     let mut y = [[zero; COLUMNS]; 3];
     for (i, row) in y.iter_mut().enumerate() {

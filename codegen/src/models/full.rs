@@ -14,10 +14,11 @@
 use super::arms::elbow;
 use super::Symbols;
 use crate::dsl::{Expr, Vec3};
+use delta_runtime::params::Param as P;
 
 /// The passive link of arm `i`: centre of mass `p_i` and direction `u_i`.
 pub fn passive_link<'c>(s: &Symbols<'c>, i: usize) -> (Vec3<'c>, Vec3<'c>) {
-    let (a2, l2) = (s.p("a2"), s.p("l2"));
+    let (a2, l2) = (s.p(P::A2), s.p(P::L2));
     let j = elbow(s, i);
     let p = j + (s.x - j) * (a2 / l2);
     let u = (s.x - j) / l2;
@@ -27,22 +28,22 @@ pub fn passive_link<'c>(s: &Symbols<'c>, i: usize) -> (Vec3<'c>, Vec3<'c>) {
 /// The kinetic energy of everything but the passive links, and the potential
 /// energy, shared with M_fp.
 pub fn platform_and_active_links<'c>(s: &Symbols<'c>) -> (Expr<'c>, Expr<'c>) {
-    let (m1, a1, g) = (s.p("m1"), s.p("a1"), s.p("g"));
-    let m0 = s.p("m0") + s.p("m_p");
-    let (i1, i3, kr) = (s.p("I1"), s.p("I3"), s.p("kr"));
+    let (m1, a1, g) = (s.p(P::M1), s.p(P::A1), s.p(P::G));
+    let m0 = s.p(P::M0) + s.p(P::Mp);
+    let (i1, i3, kr) = (s.p(P::I1), s.p(P::I3), s.p(P::Kr));
     let mut t = 0.5 * m0 * s.xd.norm2();
     let mut v = m0 * s.x.z;
     for i in 0..3 {
         t = t + 0.5 * (m1 * a1 * a1 + i1 + i3 * kr * kr) * s.thd[i] * s.thd[i];
         let (p, _) = passive_link(s, i);
-        v = v - m1 * a1 * s.th[i].sin() + s.p("m2") * p.z;
+        v = v - m1 * a1 * s.th[i].sin() + s.p(P::M2) * p.z;
     }
     (t, g * v)
 }
 
 /// `(T_f, V_f)`.
 pub fn energies<'c>(s: &Symbols<'c>) -> (Expr<'c>, Expr<'c>) {
-    let (m2, i2) = (s.p("m2"), s.p("I2"));
+    let (m2, i2) = (s.p(P::M2), s.p(P::I2));
     let (mut t, v) = platform_and_active_links(s);
     for i in 0..3 {
         let (p, u) = passive_link(s, i);

@@ -71,6 +71,7 @@
 use super::arms::{elbow, radial, ARM_AXES};
 use super::Symbols;
 use crate::dsl::{Expr, Vec3};
+use delta_runtime::params::Param as P;
 
 /// One arm's inverse kinematics: `(sin th, cos th, D)`, and the terms of
 /// the constraint that the rate maps reuse.
@@ -89,8 +90,8 @@ pub struct ArmSolution<'c> {
 
 /// Inverse kinematics of the three arms at the platform position `x`.
 pub fn inverse<'c>(sym: &Symbols<'c>, x: Vec3<'c>) -> [ArmSolution<'c>; 3] {
-    let (l1, l2) = (sym.p("l1"), sym.p("l2"));
-    let r = sym.p("r_f") - sym.p("r_e");
+    let (l1, l2) = (sym.p(P::L1), sym.p(P::L2));
+    let r = sym.p(P::Rf) - sym.p(P::Re);
     let z = x.z;
     let abs_z = (z * z).sqrt();
     let sgn_z = z / abs_z;
@@ -150,7 +151,7 @@ pub fn rates<'c>(
     xd: Vec3<'c>,
     xdd: Vec3<'c>,
 ) -> [ArmRates<'c>; 3] {
-    let l1 = sym.p("l1");
+    let l1 = sym.p(P::L1);
     let speed2 = xd.norm2();
     std::array::from_fn(|i| {
         let (arm, d) = (&arms[i], rods[i]);
@@ -198,7 +199,7 @@ pub fn forward<'c>(sym: &Symbols<'c>) -> ForwardSolution<'c> {
     let (aa, bb) = (a.norm2(), b.norm2());
     // p = 2 n_z q, and the scaled discriminant E from it: no division.
     let (px, py) = (aa * b.y - bb * a.y, bb * a.x - aa * b.x);
-    let l2 = sym.p("l2");
+    let l2 = sym.p(P::L2);
     let nz2 = n.z * n.z;
     let p_cross_n = px * n.y - py * n.x;
     let disc = nz2 * (gram * (4.0 * (l2 * l2)) - (px * px + py * py)) - p_cross_n * p_cross_n;
@@ -257,7 +258,7 @@ pub fn joint_accelerations<'c>(
     xd: Vec3<'c>,
     thdd: [Expr<'c>; 3],
 ) -> [Expr<'c>; 3] {
-    let l1 = sym.p("l1");
+    let l1 = sym.p(P::L1);
     let speed2 = xd.norm2();
     std::array::from_fn(|i| {
         let (s, c, er) = (sym.th[i].sin(), sym.th[i].cos(), radial(sym, i));

@@ -87,10 +87,10 @@ pub(crate) struct Symbols<'c> {
 }
 
 impl<'c> Symbols<'c> {
-    /// A parameter by its docs/model.md name.
-    pub fn p(&self, name: &str) -> Expr<'c> {
-        debug_assert!(PARAMS.contains(&name), "unknown parameter {name}");
-        self.ctx.param(name)
+    /// A parameter, by its identifier (a name that does not exist does
+    /// not compile).
+    pub fn p(&self, p: delta_runtime::params::Param) -> Expr<'c> {
+        self.ctx.param(p.name())
     }
 
     /// The velocity of a scalar position quantity: its time derivative with

@@ -37,6 +37,7 @@ use super::arms::{elbow, tangential};
 use super::full::{passive_link, platform_and_active_links};
 use super::Symbols;
 use crate::dsl::{Expr, Vec3};
+use delta_runtime::params::Param as P;
 
 /// `(T_fp, V_fp)`, and the Lagrangian `T_fp - V_fp` as four parts whose
 /// Euler-Lagrange terms are derived and simplified one by one: the
@@ -53,7 +54,7 @@ pub fn energies_and_parts<'c>(s: &Symbols<'c>) -> (Expr<'c>, Expr<'c>, Vec<Expr<
 /// The kinetic energy but the passive links' rotation, the potential energy,
 /// and each arm's rotational kinetic energy.
 fn pieces<'c>(s: &Symbols<'c>) -> (Expr<'c>, Expr<'c>, [Expr<'c>; 3]) {
-    let (m2, l2) = (s.p("m2"), s.p("l2"));
+    let (m2, l2) = (s.p(P::M2), s.p(P::L2));
     let i2p = m2 * l2 * l2 / 3.0;
     let (mut t, v) = platform_and_active_links(s);
     for i in 0..3 {
@@ -80,7 +81,7 @@ pub fn rotation_on_manifold<'c>(s: &Symbols<'c>, i: usize) -> Expr<'c> {
 /// this model's coordinates: the entry points check `D_i` and report the
 /// pose singular.
 pub fn out_of_plane<'c>(s: &Symbols<'c>, i: usize, d: Vec3<'c>) -> (Expr<'c>, Expr<'c>) {
-    let l2 = s.p("l2");
+    let l2 = s.p(P::L2);
     let y = d.dot(tangential(s, i));
     (y, l2 * l2 - y * y)
 }

@@ -10,11 +10,12 @@
 
 use super::Symbols;
 use crate::dsl::Expr;
+use delta_runtime::params::Param as P;
 
 /// `(T_s, V_s)`.
 pub fn energies<'c>(s: &Symbols<'c>) -> (Expr<'c>, Expr<'c>) {
-    let (m1, m2, l1, g) = (s.p("m1"), s.p("m2"), s.p("l1"), s.p("g"));
-    let m0 = s.p("m0") + s.p("m_p");
+    let (m1, m2, l1, g) = (s.p(P::M1), s.p(P::M2), s.p(P::L1), s.p(P::G));
+    let m0 = s.p(P::M0) + s.p(P::Mp);
     let platform = m0 + 1.5 * m2;
     let arm_inertia = (m1 / 3.0 + m2 / 2.0) * l1 * l1;
     let sum_thd2 = s.thd[0] * s.thd[0] + s.thd[1] * s.thd[1] + s.thd[2] * s.thd[2];

@@ -27,6 +27,7 @@
 mod prepare;
 mod selftest;
 pub use selftest::SYNTHETIC;
+pub use validation::OTHER_ROBOTS;
 pub(crate) mod validation;
 
 use crate::emit::elaborate::{elaborate, Expr};
@@ -215,7 +216,9 @@ pub(crate) fn check_linear(m: &ModelGraph) -> Result<(), String> {
         return Err("no validation state".into());
     }
     for case in &cases {
-        let value = |name: &str| m.graph.params().iter().position(|p| p == name).map_or(f64::NAN, |k| case.params[k]);
+        let value = |p: delta_runtime::Param| {
+            m.graph.params().iter().position(|n| n == p.name()).map_or(f64::NAN, |k| case.params[k])
+        };
         let phi: Vec<f64> = STANDARD
             .iter()
             .map(|s| match s.lever {

@@ -11,6 +11,8 @@ use super::validation::{param, state, Rng, Robot};
 use super::{Optimized, PipelineError};
 use crate::emit::selftest::{RobotTest, SelfCase};
 use crate::signature::{Form, Kind, OutputKind, Signature, Status, Test, GROUPS, PARAMS};
+use delta_runtime::params::Param;
+use delta_runtime::Params;
 
 /// The status the emitted code returns for outputs `v` of `sig` (all of
 /// them, in signature order) from finite inputs: the first guard that fails
@@ -42,10 +44,30 @@ fn status_of(sig: &Signature, v: &[f64]) -> Result<Status, String> {
 /// non-zero and distinct (each arm's friction its own, the masses unequal),
 /// so that a flipped Coulomb sign, a wrong viscous or rotor term or two
 /// arms swapped change its torques.
-pub const SYNTHETIC: Robot = [
-    0.23, 0.07, 0.34, 0.83, 0.15, 0.37, 1.13, 1.61, 0.47, 0.043, 0.029, 0.0031, 5.3, 0.71, 9.79, 0.11, 0.17, 0.23,
-    0.31, 0.29, 0.37,
-];
+pub const SYNTHETIC: Robot = Params {
+    r_f: 0.23,
+    r_e: 0.07,
+    l1: 0.34,
+    l2: 0.83,
+    a1: 0.15,
+    a2: 0.37,
+    m0: 1.13,
+    m1: 1.61,
+    m2: 0.47,
+    i1: 0.043,
+    i2: 0.029,
+    i3: 0.0031,
+    kr: 5.3,
+    m_p: 0.71,
+    g: 9.79,
+    fv1: 0.11,
+    fv2: 0.17,
+    fv3: 0.23,
+    fc1: 0.31,
+    fc2: 0.29,
+    fc3: 0.37,
+}
+.values();
 
 impl Optimized {
     /// The self-test of this model for the robot `params` ([`PARAMS`]
@@ -108,7 +130,7 @@ impl Optimized {
                 ))
             })?);
             if sig.form == Form::Cartesian && sig.kind == Kind::Inverse && sig.extra.is_empty() {
-                let depth = 10.0 * (param(&robot, "l1") + param(&robot, "l2") + param(&robot, "r_f"));
+                let depth = 10.0 * (param(&robot, Param::L1) + param(&robot, Param::L2) + param(&robot, Param::Rf));
                 let values: Vec<(&str, f64)> = GROUPS[0..3]
                     .iter()
                     .flat_map(|g| g.slots.into_iter().zip(if g.name == "x" { [0.0, 0.0, -depth] } else { [0.0; 3] }))

@@ -10,44 +10,51 @@ use crate::models::arms::ARM_AXES;
 use crate::models::{ModelGraph, PARAMS};
 use crate::optimize::Case;
 use crate::signature::GROUPS;
+use delta_runtime::params::Param;
+use delta_runtime::Params;
 
 /// The D3-1200 of docs/model.md section 2 in [`PARAMS`] order: the default robot
 /// for validation and for folded parameters.
-pub const D3_1200: Robot = [
-    0.25,
-    0.1,
-    0.375,
-    0.9,
-    0.122,
-    0.45,
-    0.94,
-    1.40,
-    0.39,
-    0.035,
-    0.39 * 0.9 * 0.9 / 12.0,
-    0.0,
-    1.0,
-    0.0,
-    9.81,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-    0.0,
-];
+pub const D3_1200: Robot = Params::d3_1200().values();
 
 /// One parameter set: a value per entry of [`PARAMS`], in its order.
 pub type Robot = [f64; PARAMS.len()];
 
-/// Two more valid parameter sets (payload, rotor and gear, another geometry,
-/// joint friction), so that validation sees every parameter matter.
-pub const OTHER_ROBOTS: [Robot; 2] = [
-    [
-        0.25, 0.1, 0.375, 0.9, 0.122, 0.3, 0.94, 1.4, 0.39, 0.035, 0.01, 0.002, 7.0, 0.5, 9.80665, 0.3, 0.2, 0.1, 0.5,
-        0.4, 0.6,
-    ],
-    [0.2, 0.05, 0.3, 0.8, 0.2, 0.5, 0.94, 2.0, 0.6, 0.05, 0.02, 0.0, 1.0, 0.0, 9.81, 0.0, 0.1, 0.0, 0.2, 0.0, 0.0],
+/// Two more valid parameter sets, so that validation sees every parameter
+/// matter: payload, rotor, gear, an off-centre passive mass and friction on
+/// every joint; then another geometry with friction on two joints. The
+/// tests check their models on the same robots.
+pub const OTHER_ROBOTS: [Params; 2] = [
+    Params {
+        a2: 0.3,
+        i2: 0.01,
+        i3: 0.002,
+        kr: 7.0,
+        m_p: 0.5,
+        g: 9.80665,
+        fv1: 0.3,
+        fv2: 0.2,
+        fv3: 0.1,
+        fc1: 0.5,
+        fc2: 0.4,
+        fc3: 0.6,
+        ..Params::d3_1200()
+    },
+    Params {
+        r_f: 0.2,
+        r_e: 0.05,
+        l1: 0.3,
+        l2: 0.8,
+        a1: 0.2,
+        a2: 0.5,
+        m1: 2.0,
+        m2: 0.6,
+        i1: 0.05,
+        i2: 0.02,
+        fv2: 0.15,
+        fc1: 0.2,
+        ..Params::d3_1200()
+    },
 ];
 
 /// A small deterministic generator (xorshift), so that runs repeat.
@@ -63,15 +70,16 @@ impl Rng {
     }
 }
 
-pub(crate) fn param(p: &Robot, name: &str) -> f64 {
-    PARAMS.iter().position(|n| *n == name).map_or(f64::NAN, |k| p[k])
+/// Parameter `id` of robot `p`.
+pub(crate) fn param(p: &Robot, id: Param) -> f64 {
+    p[id.index()]
 }
 
 /// A consistent mixed state `(x, xd, xdd, th, thd, thdd)` for `p`, or `None`
 /// when the drawn position is unreachable or closer to a singularity than
 /// `margin` (the projection of a rod on its arm's tangent, over `l2`).
 pub(crate) fn state(p: &Robot, rng: &mut Rng, margin: f64) -> Option<[[f64; 3]; 6]> {
-    let (r, l1, l2) = (param(p, "r_f") - param(p, "r_e"), param(p, "l1"), param(p, "l2"));
+    let (r, l1, l2) = (param(p, Param::Rf) - param(p, Param::Re), param(p, Param::L1), param(p, Param::L2));
     let reach = r + l1;
     let x = [rng.next(-0.5, 0.5) * reach, rng.next(-0.5, 0.5) * reach, -rng.next(0.5, 1.1) * l2];
     let xd = [0; 3].map(|_| rng.next(-3.0, 3.0));
@@ -109,7 +117,7 @@ pub(crate) fn state(p: &Robot, rng: &mut Rng, margin: f64) -> Option<[[f64; 3]; 
 /// The robots whose states validate an optimisation by default.
 pub fn robots() -> Vec<Robot> {
     let mut v = vec![D3_1200];
-    v.extend(OTHER_ROBOTS);
+    v.extend(OTHER_ROBOTS.map(|p| p.values()));
     v
 }
 
@@ -132,7 +140,12 @@ pub fn validation_cases(m: &ModelGraph, robots: &[Robot], per_robot: usize, seed
                 GROUPS.iter().zip(s.iter().chain([&h, &tau])).flat_map(|(g, v)| g.slots.into_iter().zip(*v)).collect();
             let value = |name: &String| values.iter().find(|(n, _)| n == name).map_or(f64::NAN, |v| v.1);
             let inputs = m.graph.inputs().iter().map(value).collect();
-            let params = m.graph.params().iter().map(|name| param(p, name)).collect();
+            let params = m
+                .graph
+                .params()
+                .iter()
+                .map(|name| Param::from_name(name).map_or(f64::NAN, |id| param(p, id)))
+                .collect();
             cases.push(Case { inputs, params });
             n += 1;
         }

@@ -19,16 +19,12 @@ pub const GCC_STRICT: &[&str] =
 /// AddressSanitizer and UndefinedBehaviorSanitizer, stopping at the first report.
 pub const GCC_SANITIZED: &[&str] = &["-fsanitize=address,undefined", "-fno-sanitize-recover=all"];
 
-/// The D3-1200 and two other valid parameter sets (payload, rotor, gear,
-/// off-centre passive mass, joint friction, other geometry).
+/// The D3-1200 and the generator's two other validation robots (payload,
+/// rotor, gear, off-centre passive mass, joint friction, other geometry):
+/// one definition, `delta_codegen::pipeline::OTHER_ROBOTS`.
 pub fn param_sets() -> Vec<(&'static str, Params)> {
-    let d3 = Params::d3_1200();
-    let alt1 = Params { a2: 0.3, i2: 0.01, i3: 0.002, kr: 7.0, m_p: 0.5, g: 9.80665, ..d3 }
-        .with_friction([0.3, 0.2, 0.1], [0.5, 0.4, 0.6]);
-    let alt2 =
-        Params { r_f: 0.2, r_e: 0.05, l1: 0.3, l2: 0.8, a1: 0.2, a2: 0.5, m1: 2.0, m2: 0.6, i1: 0.05, i2: 0.02, ..d3 }
-            .with_friction([0.0, 0.15, 0.0], [0.2, 0.0, 0.0]);
-    vec![("d3-1200", d3), ("alt1", alt1), ("alt2", alt2)]
+    let [alt1, alt2] = delta_codegen::pipeline::OTHER_ROBOTS;
+    vec![("d3-1200", Params::d3_1200()), ("alt1", alt1), ("alt2", alt2)]
 }
 
 /// Asserts `a` and `b` agree within `rel` relative to the larger magnitude, or
