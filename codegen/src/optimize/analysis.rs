@@ -7,7 +7,7 @@
 //! multiply-add or the two-sum error term), so the e-graph never merges a
 //! class with a constant that differs from the exact value.
 
-use super::language::{leaf_kind, LeafKind, Math};
+use super::language::{Leaf, Math};
 use crate::op::Op;
 use egg::{Analysis, DidMerge, EGraph, Id, Language};
 
@@ -66,7 +66,7 @@ impl Analysis<Math> for ConstFold {
             _ => None,
         };
         let param_only = match enode {
-            Math::Leaf(s) => !matches!(leaf_kind(s.as_str()), Some(LeafKind::Input(_))),
+            Math::Leaf(leaf) => !matches!(leaf, Leaf::Input(_)),
             Math::Num(_) => true,
             Math::Root(_) => false,
             other => other.children().iter().all(|ch| egraph[*ch].data.param_only),

@@ -4,7 +4,7 @@
 
 use super::analysis::ConstFold;
 use super::extract::Selection;
-use super::language::{leaf_kind, Constant, LeafKind, Math};
+use super::language::{Constant, Leaf, Math};
 use crate::graph::{Graph, Id as GId, Node};
 use egg::{EGraph, Id, Symbol};
 
@@ -33,9 +33,9 @@ pub fn to_egraph(g: &Graph, roots: &[GId], equal: &[(GId, GId)]) -> Converted {
         let c = |x: GId| class_of[x.index()].expect("children come first");
         let enode = match node {
             Node::Const(bits) => Math::Num(Constant::new(f64::from_bits(bits))),
-            Node::Input(i) => Math::Leaf(Symbol::from(format!("in:{}", g.inputs()[i as usize]))),
-            Node::Param(i) => Math::Leaf(Symbol::from(format!("p:{}", g.params()[i as usize]))),
-            _ if param_only[k] => Math::Leaf(Symbol::from(format!("k:{k}"))),
+            Node::Input(i) => Math::Leaf(Leaf::Input(Symbol::from(&g.inputs()[i as usize]))),
+            Node::Param(i) => Math::Leaf(Leaf::Param(Symbol::from(&g.params()[i as usize]))),
+            _ if param_only[k] => Math::Leaf(Leaf::Coef(k as u32)),
             Node::Unary(op, a) => Math::Op1(op, [c(a)]),
             Node::Binary(op, a, b) => Math::Op2(op, [c(a), c(b)]),
             Node::Powi(a, n) => {
@@ -78,11 +78,10 @@ pub fn from_selection(
         let ch = |i: &Id| built.get(&egraph.find(*i)).copied().ok_or("extraction: child missing");
         let id = match node {
             Math::Num(k) => g.constant(k.value()),
-            Math::Leaf(s) => match leaf_kind(s.as_str()) {
-                Some(LeafKind::Input(n)) => g.input(n),
-                Some(LeafKind::Param(n)) => g.param(n),
-                Some(LeafKind::Coef(k)) => copy_into(source, &mut g, &mut copied, GId(k)),
-                None => return Err(format!("extraction: unknown leaf {s}")),
+            Math::Leaf(leaf) => match leaf {
+                Leaf::Input(n) => g.input(n.as_str()),
+                Leaf::Param(n) => g.param(n.as_str()),
+                Leaf::Coef(k) => copy_into(source, &mut g, &mut copied, GId(*k)),
             },
             Math::Op1(op, [a]) => g.intern(Node::Unary(*op, ch(a)?)),
             Math::Op2(op, [a, b]) => g.intern(Node::Binary(*op, ch(a)?, ch(b)?)),

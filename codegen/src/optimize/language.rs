@@ -1,11 +1,12 @@
 //! The e-graph language: the operators of [`crate::op`], plus integer powers,
 //! one root and the leaves.
 //!
-//! Leaves are constants ([`Constant`]) and symbols: `in:NAME` for an input,
-//! `p:NAME` for a parameter and `k:N` for a prepared coefficient (a
-//! parameter-only subexpression of the source graph, node `N`, kept out of
-//! the e-graph because it costs nothing per evaluation). `root` gathers all
-//! outputs so that they share one e-graph and one extraction.
+//! Leaves are constants ([`Constant`]) and typed [`Leaf`]s: an input, a
+//! parameter, or a prepared coefficient (a parameter-only subexpression of
+//! the source graph, kept out of the e-graph because it costs nothing per
+//! evaluation), written `in:NAME`, `p:NAME` and `k:N` in s-expressions.
+//! `root` gathers all outputs so that they share one e-graph and one
+//! extraction.
 
 use crate::op::Op;
 use egg::{FromOp, FromOpError, Id, Language, Symbol};
@@ -62,8 +63,8 @@ pub enum Math {
     Root(Box<[Id]>),
     /// A constant.
     Num(Constant),
-    /// An input, parameter or coefficient (see [`leaf_kind`]).
-    Leaf(Symbol),
+    /// An input, parameter or coefficient.
+    Leaf(Leaf),
 }
 
 /// What distinguishes e-nodes apart from their children.
@@ -77,8 +78,8 @@ pub enum Discriminant {
     Root(usize),
     /// A constant.
     Num(Constant),
-    /// A leaf symbol.
-    Leaf(Symbol),
+    /// A leaf.
+    Leaf(Leaf),
 }
 
 impl Language for Math {
@@ -138,10 +139,10 @@ impl FromOp for Math {
             ("root", _) => Some(Math::Root(children.clone().into_boxed_slice())),
             (name, &[a]) => Op::from_name(name).filter(|o| o.arity() == 1).map(|o| Math::Op1(o, [a])),
             (name, &[a, b]) => Op::from_name(name).filter(|o| o.arity() == 2).map(|o| Math::Op2(o, [a, b])),
-            (leaf, &[]) => Some(match leaf.parse::<Constant>() {
-                Ok(k) => Math::Num(k),
-                Err(_) => Math::Leaf(Symbol::from(leaf)),
-            }),
+            (leaf, &[]) => match leaf.parse::<Constant>() {
+                Ok(k) => Some(Math::Num(k)),
+                Err(_) => leaf.parse::<Leaf>().ok().map(Math::Leaf),
+            },
             _ => None,
         };
         node.ok_or_else(|| FromOpError::new(op, children))
@@ -167,24 +168,38 @@ impl Math {
     }
 }
 
-/// What a leaf symbol stands for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LeafKind<'a> {
-    /// A per-evaluation input.
-    Input(&'a str),
-    /// A robot parameter.
-    Param(&'a str),
-    /// A prepared coefficient: source graph node index.
+/// What a leaf stands for; the names are those of the source graph's
+/// inputs and parameters, and a coefficient is a source graph node.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Leaf {
+    /// A per-evaluation input (`in:NAME`).
+    Input(Symbol),
+    /// A robot parameter (`p:NAME`).
+    Param(Symbol),
+    /// A prepared coefficient: source graph node index (`k:N`).
     Coef(u32),
 }
 
-/// Parses a leaf symbol (`in:x`, `p:l1`, `k:12`).
-pub fn leaf_kind(s: &str) -> Option<LeafKind<'_>> {
-    if let Some(n) = s.strip_prefix("in:") {
-        Some(LeafKind::Input(n))
-    } else if let Some(n) = s.strip_prefix("p:") {
-        Some(LeafKind::Param(n))
-    } else {
-        s.strip_prefix("k:").and_then(|k| k.parse().ok()).map(LeafKind::Coef)
+impl fmt::Display for Leaf {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Leaf::Input(n) => write!(f, "in:{n}"),
+            Leaf::Param(n) => write!(f, "p:{n}"),
+            Leaf::Coef(k) => write!(f, "k:{k}"),
+        }
+    }
+}
+
+impl FromStr for Leaf {
+    type Err = String;
+    /// `in:x`, `p:l1` or `k:12`; anything else is not a leaf.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if let Some(n) = s.strip_prefix("in:") {
+            Ok(Leaf::Input(Symbol::from(n)))
+        } else if let Some(n) = s.strip_prefix("p:") {
+            Ok(Leaf::Param(Symbol::from(n)))
+        } else {
+            s.strip_prefix("k:").and_then(|k| k.parse().ok()).map(Leaf::Coef).ok_or_else(|| format!("not a leaf: {s}"))
+        }
     }
 }

@@ -9,7 +9,7 @@
 //! row fails the completeness check.
 
 use crate::optimize::analysis::ConstFold;
-use crate::optimize::language::Math;
+use crate::optimize::language::{Leaf, Math};
 use crate::optimize::rules::{rewrites, Group, RULES};
 use egg::{Language, RecExpr, Rewrite, Runner};
 
@@ -94,10 +94,8 @@ fn eval(e: &RecExpr<Math>, vals: &[(&str, f64)]) -> f64 {
         let c = |k: usize| v[usize::from(node.children()[k])];
         let x = match node {
             Math::Num(k) => k.value(),
-            Math::Leaf(s) => {
-                let name = s.as_str().trim_start_matches("in:");
-                vals.iter().find(|(n, _)| *n == name).map_or(f64::NAN, |p| p.1)
-            }
+            Math::Leaf(Leaf::Input(s)) => vals.iter().find(|(n, _)| *n == s.as_str()).map_or(f64::NAN, |p| p.1),
+            Math::Leaf(_) => f64::NAN,
             Math::Op1(op, _) => op.eval(c(0), 0.0),
             Math::Op2(op, _) => op.eval(c(0), c(1)),
             Math::Pow(_) => crate::graph::eval_powi(c(0), c(1) as i32),
