@@ -3,6 +3,13 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
+// The value types that belong to a file format or a computation, defined
+// beside it and named here for the arguments.
+pub use crate::io::trajectory_csv::InputForm;
+pub use crate::lab::base_params::FrictionArg;
+pub use crate::lab::smoother::SmoothModel;
+pub use crate::lab::trajectory::Preset;
+
 /// Inverse dynamics of 3-DoF delta robots: generated, counted, evaluated.
 #[derive(Parser, Debug)]
 #[command(name = "delta", version, about)]
@@ -66,18 +73,6 @@ pub enum ModelArg {
     Fp,
 }
 
-impl InputForm {
-    /// The generator's form.
-    pub fn form(self) -> delta_codegen::signature::Form {
-        use delta_codegen::signature::Form;
-        match self {
-            InputForm::Mixed => Form::Mixed,
-            InputForm::Joint => Form::Joint,
-            InputForm::Cartesian => Form::Cartesian,
-        }
-    }
-}
-
 impl ModelArg {
     /// The short name (`s`, `f`, `fp`).
     pub fn name(self) -> &'static str {
@@ -108,17 +103,6 @@ pub enum ImplArg {
     Generated,
 }
 
-/// The columns of the input file, or the entry point's form.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum InputForm {
-    /// x..zdd and th1..thdd3 (the paper's form).
-    Mixed,
-    /// th1..thdd3 only.
-    Joint,
-    /// x..zdd only.
-    Cartesian,
-}
-
 /// The override of the plausibility checks, shared by the commands that
 /// read joint angles.
 #[derive(Args, Clone, Copy, Debug)]
@@ -131,8 +115,8 @@ pub struct PlausibilityArgs {
 
 impl PlausibilityArgs {
     /// The checks as this command runs them.
-    pub fn checks(self) -> crate::plausible::Plausibility {
-        crate::plausible::Plausibility::new(self.no_plausibility)
+    pub fn checks(self) -> crate::io::plausible::Plausibility {
+        crate::io::plausible::Plausibility::new(self.no_plausibility)
     }
 }
 
@@ -253,7 +237,7 @@ pub struct SimulateArgs {
     pub substeps: usize,
     /// How the input torques are applied between their samples.
     #[arg(long, value_enum, default_value = "linear")]
-    pub interpolate: crate::simulation::Interpolation,
+    pub interpolate: crate::lab::simulation::Interpolation,
     /// Output states (CSV: t and the mixed-form columns, which `delta torque`
     /// reads); required with --input, optional with --track.
     #[arg(long)]
@@ -338,20 +322,6 @@ pub struct CompareArgs {
     pub json: bool,
 }
 
-/// The built-in trajectories, in the spirit of the paper's Y1, Y2, Y3.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Preset {
-    /// Y1: pick and place over a conveyor, and back.
-    PickPlace,
-    /// Y2: short moves in the middle of the workspace, at high and low accelerations.
-    Center,
-    /// Y3: stops near the limits of the workspace.
-    Limits,
-    /// For identification: a Fourier series in every axis, faded in and
-    /// out, that excites every base parameter and the friction (12 s).
-    Excitation,
-}
-
 #[derive(Args, Debug)]
 pub struct TrajectoryArgs {
     /// A built-in trajectory.
@@ -369,15 +339,6 @@ pub struct TrajectoryArgs {
     /// Output (CSV: t and the mixed-form columns).
     #[arg(long)]
     pub out: PathBuf,
-}
-
-/// The motion model of the smoother.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SmoothModel {
-    /// Constant jerk between samples (white snap): angle, rate, acceleration, jerk.
-    Jerk,
-    /// Constant acceleration between samples (white jerk): angle, rate, acceleration.
-    Acceleration,
 }
 
 #[derive(Args, Debug)]
@@ -439,32 +400,6 @@ pub struct PlotArgs {
     /// Output (SVG).
     #[arg(long)]
     pub out: PathBuf,
-}
-
-/// Which joint friction terms identification fits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum FrictionArg {
-    /// None: the nominal file's friction is kept as it is.
-    None,
-    /// Viscous `fv` per joint.
-    Viscous,
-    /// Coulomb `fc` per joint.
-    Coulomb,
-    /// Both.
-    #[value(name = "viscous+coulomb")]
-    Both,
-}
-
-impl FrictionArg {
-    /// Whether the viscous and the Coulomb terms are fitted.
-    pub fn fits(self) -> (bool, bool) {
-        match self {
-            FrictionArg::None => (false, false),
-            FrictionArg::Viscous => (true, false),
-            FrictionArg::Coulomb => (false, true),
-            FrictionArg::Both => (true, true),
-        }
-    }
 }
 
 #[derive(Args, Debug)]

@@ -5,16 +5,15 @@
 //! arguments or files, 3 when some trajectory row could not be computed.
 
 use clap::Parser;
-use delta_dynamics::{
-    base_params, cli, compare, generate, identify, ops_report, plot, simulate, smooth, torque, trajectory,
-};
+use delta_dynamics::commands::{base_params, compare, identify, ops, plot, simulate, smooth, torque, trajectory};
+use delta_dynamics::{cli, generate};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
     let result = match args.command {
         cli::Command::Torque(t) => torque::run(&t),
-        cli::Command::Ops(o) => ops_report::run(&o),
+        cli::Command::Ops(o) => ops::run(&o),
         cli::Command::Generate(g) => generate::run(&g),
         cli::Command::Simulate(s) => simulate::run(&s),
         cli::Command::Compare(c) => compare::run(&c),

@@ -3,9 +3,9 @@
 //! paper's Tables 3-5.
 
 use crate::cli::{CompareArgs, InputForm, ModelArg};
-use crate::columns::Columns;
-use crate::error_stats::ErrorStats;
-use crate::trajectory_csv;
+use crate::io::columns::Columns;
+use crate::io::trajectory_csv;
+use crate::lab::error_stats::ErrorStats;
 use delta_runtime::{Error, InverseDynamics};
 use serde_json::Value;
 use std::process::ExitCode;
@@ -88,7 +88,7 @@ pub fn load(sel: &Selection<'_>) -> Result<Loaded, String> {
         sources.push((p.clone(), Source::Columns(prefix_columns(&cols, p, "an estimate, --estimate")?)));
     }
     for &m in sel.model {
-        let model = crate::simulation::generated(m.model(), &params)?;
+        let model = crate::lab::simulation::generated(m.model(), &params)?;
         sources.push((model_name(m).into(), Source::Model(model)));
     }
     // The state columns, read only when a model needs them.
@@ -135,7 +135,7 @@ pub fn load(sel: &Selection<'_>) -> Result<Loaded, String> {
                         values.push(cols.number(row, k)?);
                     }
                     let values: Option<Vec<f64>> = values.into_iter().collect();
-                    values.map(|v| crate::torque::evaluate(m.as_ref(), sel.input_form, &v, h))
+                    values.map(|v| crate::commands::torque::evaluate(m.as_ref(), sel.input_form, &v, h))
                 }
             });
         }

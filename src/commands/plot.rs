@@ -5,8 +5,8 @@
 //! (plotters' built-in metrics lay it out), so no font file is needed.
 
 use crate::cli::{PlotArgs, PlotKind};
-use crate::columns::Columns;
-use crate::compare::{load, statistics, Loaded};
+use crate::commands::compare::{load, statistics, Loaded};
+use crate::io::columns::Columns;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -43,7 +43,7 @@ fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &PlotArgs) -> Result<ExitCode, String> {
     let inputs = [(Some(args.compare.input.as_path()), "--input"), (args.compare.params.as_deref(), "--params")];
-    crate::outputs::check_not_an_input(&args.out, &inputs)?;
+    crate::io::outputs::check_not_an_input(&args.out, &inputs)?;
     if args.out.extension().and_then(|e| e.to_str()) != Some("svg") {
         return Err(format!("--out {}: the figure is SVG; name the file *.svg", args.out.display()));
     }

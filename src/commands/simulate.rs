@@ -2,12 +2,13 @@
 //! recorded torques or as the tracking experiment.
 
 use crate::cli::{InputForm, SimulateArgs};
-use crate::columns::check_follows;
-use crate::simulation::{generated, interpolate, simulate, Dynamics, Phase, Run};
-use crate::tracking::{track, Gains, Reference};
-use crate::trajectory_csv;
+use crate::io::columns::check_follows;
+use crate::io::logs::{read_torques, write_states_with};
+use crate::io::trajectory_csv;
+use crate::lab::simulation::{generated, interpolate, simulate, Dynamics, Phase, Run};
+use crate::lab::tracking::{track, Gains, Reference};
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
-use delta_runtime::{CartesianState, JointState, MixedState, Params};
+use delta_runtime::{CartesianState, JointState, Params};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -23,7 +24,7 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
             (args.params.as_deref(), "--params"),
             (args.plant_params.as_deref(), "--plant-params"),
         ];
-        crate::outputs::check_not_an_input(out, &inputs)?;
+        crate::io::outputs::check_not_an_input(out, &inputs)?;
     }
     let params = crate::params_file::load(args.params.as_deref())?;
     let friction =
@@ -79,7 +80,7 @@ fn run_torques(args: &SimulateArgs, params: &Params, friction: &Friction) -> Res
     let input = args.input.as_deref().ok_or("give --input TORQUES.csv (or --track TRAJECTORY.csv)")?;
     let out = args.out.as_deref().ok_or("give --out STATES.csv")?;
     let log = read_torques(input)?;
-    crate::plausible::time_steps(&input.display(), &log.times);
+    crate::io::plausible::time_steps(&input.display(), &log.times);
     let checks = args.plausibility.checks();
     let initial = match (args.initial.as_deref(), log.first_state) {
         (Some(v), _) => {
@@ -126,7 +127,7 @@ fn run_tracking(args: &SimulateArgs, params: &Params, friction: &Friction, path:
     };
     let plant_params = friction.on(&plant_params);
     let reference = read_reference(path, args.input_form, params)?;
-    crate::plausible::time_steps(&path.display(), &reference.times);
+    crate::io::plausible::time_steps(&path.display(), &reference.times);
     let checks = args.plausibility.checks();
     for (n, s) in reference.states.iter().enumerate() {
         checks.angles(&format_args!("{}: line {}", path.display(), n + 2), &s.th)?;
@@ -198,80 +199,6 @@ fn initial_phase(v: &[f64]) -> Result<Phase, String> {
     Ok(Phase { th: [v[0], v[1], v[2]], thd: [v[3], v[4], v[5]] })
 }
 
-/// The columns of a torque file.
-const TORQUE_COLUMNS: [&str; 4] = ["t", "tau1", "tau2", "tau3"];
-
-/// The joint state columns a torque file may also have (a log, or a
-/// `delta torque --keep` output): the first row's are the default initial
-/// state.
-const STATE_COLUMNS: [&str; 6] = ["th1", "th2", "th3", "thd1", "thd2", "thd3"];
-
-/// A torque file as `delta simulate` uses it.
-pub struct TorqueLog {
-    /// Sample times (s), strictly increasing.
-    pub times: Vec<f64>,
-    /// The torques at those times (N m).
-    pub torques: Vec<[f64; 3]>,
-    /// The first row's joint state, when the file has its columns.
-    pub first_state: Option<Phase>,
-}
-
-/// Reads `t, tau1, tau2, tau3` and, when present, the first row's joint
-/// state (other columns are read past, and stderr says which were used): at
-/// least two rows, every cell a finite number, `t` strictly increasing.
-pub fn read_torques(path: &Path) -> Result<TorqueLog, String> {
-    let file = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| format!("{file}: cannot read: {e}"))?;
-    let header: Vec<String> =
-        reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
-    let mut index = [0usize; 4];
-    for (slot, name) in index.iter_mut().zip(TORQUE_COLUMNS) {
-        let found: Vec<usize> = header.iter().enumerate().filter(|(_, h)| *h == name).map(|(k, _)| k).collect();
-        *slot = match found[..] {
-            [k] => k,
-            [] => return Err(format!("{file}: line 1: missing column '{name}' (expected t,tau1,tau2,tau3)")),
-            _ => return Err(format!("{file}: line 1: column '{name}' appears {} times", found.len())),
-        };
-    }
-    let state: Option<Vec<usize>> =
-        STATE_COLUMNS.iter().map(|n| header.iter().position(|h| h == n)).collect::<Option<Vec<_>>>();
-    let mut first_state = None;
-    let (mut times, mut torques) = (Vec::new(), Vec::new());
-    for record in reader.records() {
-        let record = record.map_err(|e| format!("{file}: {e}"))?;
-        let line = record.position().map_or(0, |p| p.line());
-        let cell = |k: usize| -> Result<f64, String> {
-            let text = record.get(k).unwrap_or("");
-            match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(format!(
-                    "{file}: line {line}, column {} ('{}'): '{text}' is not a finite number",
-                    k + 1,
-                    header[k]
-                )),
-            }
-        };
-        let t = cell(index[0])?;
-        check_follows(&file, line as usize, t, times.last().copied())?;
-        if let (Some(ks), true) = (&state, times.is_empty()) {
-            let v = ks.iter().map(|&k| cell(k)).collect::<Result<Vec<f64>, String>>()?;
-            first_state = Some(Phase { th: [v[0], v[1], v[2]], thd: [v[3], v[4], v[5]] });
-        }
-        times.push(t);
-        torques.push([cell(index[1])?, cell(index[2])?, cell(index[3])?]);
-    }
-    if times.len() < 2 {
-        return Err(format!("{file}: {} data rows; a simulation needs at least two", times.len()));
-    }
-    let mut used: Vec<usize> = index.to_vec();
-    used.extend(state.iter().flatten());
-    crate::columns::say_used_of(&file, &header, &used);
-    Ok(TorqueLog { times, torques, first_state })
-}
-
 /// The reference of the tracking experiment: a trajectory file with `t` and
 /// the columns of `form`, each row turned into a joint state (the joint half
 /// of a mixed row; inverse kinematics and the rate maps for a Cartesian one).
@@ -305,40 +232,4 @@ fn read_reference(path: &Path, form: InputForm, params: &Params) -> Result<Refer
         states.push(js);
     }
     Ok(Reference { times, states })
-}
-
-/// Writes `t` and the mixed-form columns, the layout `delta torque` reads.
-pub(crate) fn write_states(path: &Path, rows: &[(f64, MixedState<f64>)]) -> Result<(), String> {
-    let rows: Vec<(f64, MixedState<f64>, Vec<String>)> = rows.iter().map(|(t, m)| (*t, *m, Vec::new())).collect();
-    write_states_with(path, &rows, &[])
-}
-
-/// The columns [`write_states_with`] writes before its extra ones.
-pub(crate) fn state_columns() -> Vec<&'static str> {
-    let mut header = vec!["t"];
-    header.extend(trajectory_csv::required_columns(InputForm::Mixed));
-    header
-}
-
-/// Writes `t`, the mixed-form columns, then the `extra` columns (cells as
-/// given, one list per row).
-pub(crate) fn write_states_with(
-    path: &Path,
-    rows: &[(f64, MixedState<f64>, Vec<String>)],
-    extra: &[String],
-) -> Result<(), String> {
-    let file = path.display();
-    let err = |e: csv::Error| format!("{file}: cannot write: {e}");
-    let mut header: Vec<String> = state_columns().into_iter().map(String::from).collect();
-    header.extend(extra.iter().cloned());
-    crate::columns::check_unique(&file, &header)?;
-    let mut w = csv::Writer::from_path(path).map_err(err)?;
-    w.write_record(&header).map_err(err)?;
-    for (t, m, cells) in rows {
-        let values = [m.x, m.xd, m.xdd, m.th, m.thd, m.thdd].concat();
-        let mut record: Vec<String> = std::iter::once(*t).chain(values).map(|v| v.to_string()).collect();
-        record.extend(cells.iter().cloned());
-        w.write_record(&record).map_err(err)?;
-    }
-    w.flush().map_err(|e| format!("{file}: cannot write: {e}"))
 }

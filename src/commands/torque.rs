@@ -1,7 +1,7 @@
 //! `delta torque`: motor torques along a trajectory.
 
 use crate::cli::{ImplArg, InputForm, ModelArg, Projection, TorqueArgs};
-use crate::trajectory_csv::{self, Outcome, Row};
+use crate::io::trajectory_csv::{self, Outcome, Row};
 use delta_runtime::geometry::consistency_tol;
 use delta_runtime::kinematics::{arm_poses, constraint_residuals};
 use delta_runtime::vec3::V3;
@@ -11,7 +11,7 @@ use std::process::ExitCode;
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
     let inputs = [(Some(args.input.as_path()), "--input"), (args.params.as_deref(), "--params")];
-    crate::outputs::check_not_an_input(&args.out, &inputs)?;
+    crate::io::outputs::check_not_an_input(&args.out, &inputs)?;
     if args.prefix.is_empty() || args.prefix.contains([',', '"', '\n']) {
         return Err(format!("--prefix must be a column name, not '{}'", args.prefix));
     }
@@ -198,7 +198,7 @@ pub(crate) fn evaluate(model: &dyn InverseDynamics<f64>, form: InputForm, v: &[f
 /// input has it.
 fn carried_columns(args: &TorqueArgs, rows: &[Row]) -> Result<Option<trajectory_csv::Carried>, String> {
     if args.keep {
-        let cols = crate::columns::Columns::read(&args.input)?;
+        let cols = crate::io::columns::Columns::read(&args.input)?;
         let header = cols.header().to_vec();
         // Measured torques, or an earlier run's, under the names this run
         // writes: keeping both would name a column twice.

@@ -1,7 +1,30 @@
 //! Trajectory files: named columns in, torques and a status per row out.
 
-use crate::cli::InputForm;
+use clap::ValueEnum;
 use std::path::Path;
+
+/// The columns of the input file, or the entry point's form.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum InputForm {
+    /// x..zdd and th1..thdd3 (the paper's form).
+    Mixed,
+    /// th1..thdd3 only.
+    Joint,
+    /// x..zdd only.
+    Cartesian,
+}
+
+impl InputForm {
+    /// The generator's form.
+    pub fn form(self) -> delta_codegen::signature::Form {
+        use delta_codegen::signature::Form;
+        match self {
+            InputForm::Mixed => Form::Mixed,
+            InputForm::Joint => Form::Joint,
+            InputForm::Cartesian => Form::Cartesian,
+        }
+    }
+}
 
 const CARTESIAN: [&str; 9] = ["x", "y", "z", "xd", "yd", "zd", "xdd", "ydd", "zdd"];
 const JOINT: [&str; 9] = ["th1", "th2", "th3", "thd1", "thd2", "thd3", "thdd1", "thdd2", "thdd3"];
@@ -47,7 +70,7 @@ pub struct Table {
 pub fn read(path: &Path, form: InputForm) -> Result<Vec<Row>, String> {
     let text = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
     let table = parse(&path.display().to_string(), &text, form)?;
-    crate::columns::say_used(&path.display(), &table.used, &table.past);
+    crate::io::columns::say_used(&path.display(), &table.used, &table.past);
     Ok(table.rows)
 }
 
@@ -141,7 +164,7 @@ pub fn write(path: &Path, outcomes: &[Outcome], carried: Option<&Carried>, prefi
     let file = path.display();
     let mut header: Vec<String> = carried.map(|c| c.0.clone()).unwrap_or_default();
     header.extend(result_columns(prefix));
-    crate::columns::check_unique(&file, &header)?;
+    crate::io::columns::check_unique(&file, &header)?;
     let mut w = csv::Writer::from_path(path).map_err(|e| format!("{file}: cannot write: {e}"))?;
     let err = |e: csv::Error| format!("{file}: cannot write: {e}");
     w.write_record(&header).map_err(err)?;

@@ -11,13 +11,37 @@
 //! combination's coefficients). Then `tau = Y_b theta` with `Y_b` the
 //! independent columns and `theta = K phi`.
 
-use crate::cli::{BaseParamsArgs, FrictionArg};
-use delta_runtime::regressor::{standard_values, Regressor, COLUMNS, STANDARD};
+use clap::ValueEnum;
+use delta_runtime::regressor::{Regressor, COLUMNS, STANDARD};
 use delta_runtime::sample::{consistent_states, Limits};
 use delta_runtime::Params;
 use nalgebra::{DMatrix, DVector};
-use serde_json::{json, Value};
-use std::process::ExitCode;
+
+/// Which joint friction terms identification fits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FrictionArg {
+    /// None: the nominal file's friction is kept as it is.
+    None,
+    /// Viscous `fv` per joint.
+    Viscous,
+    /// Coulomb `fc` per joint.
+    Coulomb,
+    /// Both.
+    #[value(name = "viscous+coulomb")]
+    Both,
+}
+
+impl FrictionArg {
+    /// Whether the viscous and the Coulomb terms are fitted.
+    pub fn fits(self) -> (bool, bool) {
+        match self {
+            FrictionArg::None => (false, false),
+            FrictionArg::Viscous => (true, false),
+            FrictionArg::Coulomb => (false, true),
+            FrictionArg::Both => (true, true),
+        }
+    }
+}
 
 /// A column counts as zero below this fraction of the largest column's norm,
 /// and as dependent when its part orthogonal to the columns before it is
@@ -229,42 +253,6 @@ pub fn free_columns(friction: FrictionArg) -> Vec<usize> {
             }
         })
         .collect()
-}
-
-/// `delta base-params`.
-pub fn run(args: &BaseParamsArgs) -> Result<ExitCode, String> {
-    let params = crate::params_file::load(args.params.as_deref())?;
-    let model = crate::simulation::generated(args.model.model(), &params)?;
-    let base = BaseParams::derive(model.as_ref(), &params, &free_columns(args.friction))?;
-    let theta = base.values(&standard_values(&params));
-    if args.json {
-        let rows: Vec<Value> = (0..base.len())
-            .map(|j| json!({"formula": base.formula(j), "value": theta[j], "k": base.k[j].to_vec()}))
-            .collect();
-        let names = |v: &[usize]| v.iter().map(|&c| STANDARD[c].name).collect::<Vec<_>>();
-        let out = json!({
-            "model": args.model.name(),
-            "standard": STANDARD.iter().map(|s| s.name).collect::<Vec<_>>(),
-            "base": rows,
-            "absent": names(&base.absent),
-            "fixed": names(&base.fixed),
-        });
-        println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
-        return Ok(ExitCode::SUCCESS);
-    }
-    println!("{} base parameters of {} (of {} standard parameters):", base.len(), args.model.model(), COLUMNS);
-    for (j, value) in theta.iter().enumerate() {
-        println!("  theta{:<3} = {:<44} = {value:.6e}", j + 1, base.formula(j));
-    }
-    if !base.absent.is_empty() {
-        let names: Vec<&str> = base.absent.iter().map(|&c| STANDARD[c].name).collect();
-        println!("not in the model: {}", names.join(", "));
-    }
-    if !base.fixed.is_empty() {
-        let names: Vec<&str> = base.fixed.iter().map(|&c| STANDARD[c].name).collect();
-        println!("fixed (not identified): {}", names.join(", "));
-    }
-    Ok(ExitCode::SUCCESS)
 }
 
 #[cfg(test)]

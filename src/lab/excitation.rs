@@ -10,7 +10,7 @@
 //! the D3-1200; every sample is checked to be reachable and away from the
 //! singular poses.
 
-use crate::samples::{checked, last_index, Samples};
+use crate::lab::samples::{checked, last_index, Samples};
 use delta_runtime::{CartesianState, Params};
 
 /// The period of the series (s).

@@ -2,8 +2,8 @@
 //! feedforward torques drive a simulated plant along a reference
 //! trajectory, and the tracking error tells what the better model buys.
 
-use crate::error_stats::ErrorStats;
-use crate::simulation::{simulate, Dynamics, Phase, Run};
+use crate::lab::error_stats::ErrorStats;
+use crate::lab::simulation::{simulate, Dynamics, Phase, Run};
 use delta_runtime::JointState;
 
 /// A reference trajectory in joint space, sampled at strictly increasing times.

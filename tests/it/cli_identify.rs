@@ -7,8 +7,8 @@
 use crate::common;
 
 use crate::common::cli::{assert_refused, delta};
-use delta_dynamics::base_params::{free_columns, BaseParams};
 use delta_dynamics::cli::FrictionArg;
+use delta_dynamics::lab::base_params::{free_columns, BaseParams};
 use delta_runtime::regressor::standard_values;
 use delta_runtime::sample::SplitMix64;
 use serde_json::Value;
@@ -110,7 +110,7 @@ fn identify(log: &Path, out: &Path) -> Value {
 fn true_base() -> Vec<f64> {
     let nominal = delta_codegen::params_file::load(Some(Path::new(NOMINAL))).unwrap();
     let truth = delta_codegen::params_file::parse("truth.toml", TRUTH).unwrap();
-    let model = delta_dynamics::simulation::generated(delta_codegen::models::Model::Full, &nominal).unwrap();
+    let model = delta_dynamics::lab::simulation::generated(delta_codegen::models::Model::Full, &nominal).unwrap();
     let base = BaseParams::derive(model.as_ref(), &nominal, &free_columns(FrictionArg::Both)).unwrap();
     base.values(&standard_values(&truth))
 }

@@ -5,8 +5,8 @@
 //! problem, and every file they accept must round-trip.
 
 use delta_dynamics::cli::InputForm;
+use delta_dynamics::io::trajectory_csv::{self, required_columns};
 use delta_dynamics::params_file;
-use delta_dynamics::trajectory_csv::{self, required_columns};
 use delta_runtime::Params;
 use proptest::prelude::*;
 

@@ -4,8 +4,8 @@
 //! parameters' regressor has full column rank and reproduces `Y phi`.
 
 use crate::common::param_sets;
-use delta_dynamics::base_params::{free_columns, BaseParams};
 use delta_dynamics::cli::FrictionArg;
+use delta_dynamics::lab::base_params::{free_columns, BaseParams};
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::regressor::{predict, standard_values, Regressor, COLUMNS};
 use delta_runtime::sample::{consistent_states, Limits};

@@ -63,7 +63,8 @@ fn ops_report_matches_its_golden_files() {
             let text: String = Form::ALL
                 .iter()
                 .map(|&f| {
-                    delta_dynamics::ops_report::report(m, delta_dynamics::ops_report::Entry::Inverse(f), false).unwrap()
+                    delta_dynamics::commands::ops::report(m, delta_dynamics::commands::ops::Entry::Inverse(f), false)
+                        .unwrap()
                         + "\n"
                 })
                 .collect();

@@ -4,8 +4,8 @@
 //! feedforward tracking better than M_s on an M_f plant.
 
 use delta_codegen::models::Model;
-use delta_dynamics::simulation::{generated, interpolate, simulate, Interpolation, Phase};
-use delta_dynamics::tracking::{track, Gains, Reference};
+use delta_dynamics::lab::simulation::{generated, interpolate, simulate, Interpolation, Phase};
+use delta_dynamics::lab::tracking::{track, Gains, Reference};
 use delta_runtime::{ForwardDynamics, JointState, Params};
 
 /// The D3-1200's joint angles at the platform position `x`.
@@ -40,7 +40,7 @@ fn energy_is_conserved_without_torques() {
             // reached or the initial total, whichever is larger (the zero of
             // V is arbitrary).
             let kinetic =
-                |s: &delta_dynamics::simulation::Sample| m.energy_joint(&s.phase.th, &s.phase.thd).unwrap()[0];
+                |s: &delta_dynamics::lab::simulation::Sample| m.energy_joint(&s.phase.th, &s.phase.thd).unwrap()[0];
             let swing = run.samples.iter().map(kinetic).fold(0.0, f64::max);
             let drift = run.samples.iter().map(|s| (energy(m.as_ref(), &s.phase) - e0).abs()).fold(0.0, f64::max);
             let scale = swing.max(e0.abs());
@@ -118,7 +118,7 @@ fn inverse_dynamics_torques_reproduce_their_trajectory() {
     let times: Vec<f64> = (0..=600).map(|k| f64::from(k) * 0.5e-3).collect();
     let start = analytic(&p, 0.0);
     let y0 = Phase { th: start.th, thd: start.thd };
-    let worst = |run: &delta_dynamics::simulation::Run| {
+    let worst = |run: &delta_dynamics::lab::simulation::Run| {
         assert!(run.stop.is_none());
         assert_eq!(run.samples.len(), times.len());
         run.samples
