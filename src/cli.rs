@@ -103,6 +103,23 @@ pub enum ImplArg {
     Generated,
 }
 
+/// The robot, shared by every command that computes with one (`delta
+/// identify` instead requires its nominal robot).
+#[derive(Args, Clone, Debug)]
+pub struct RobotArgs {
+    /// Robot parameters (TOML, the keys of docs/model.md section 2); the
+    /// D3-1200 when absent.
+    #[arg(long)]
+    pub params: Option<PathBuf>,
+}
+
+impl RobotArgs {
+    /// The parameters, validated: the file's, or the D3-1200's.
+    pub fn load(&self) -> Result<delta_runtime::Params, String> {
+        crate::params_file::load(self.params.as_deref())
+    }
+}
+
 /// The override of the plausibility checks, shared by the commands that
 /// read joint angles.
 #[derive(Args, Clone, Copy, Debug)]
@@ -131,9 +148,9 @@ pub struct TorqueArgs {
     /// The columns the input file holds.
     #[arg(long = "form", alias = "input-form", value_enum, default_value = "mixed")]
     pub input_form: InputForm,
-    /// Robot parameters (TOML, keys of docs/model.md section 2); the D3-1200 when absent.
-    #[arg(long)]
-    pub params: Option<PathBuf>,
+    /// The robot.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Input trajectory (CSV with a header).
     #[arg(long)]
     pub input: PathBuf,
@@ -221,13 +238,12 @@ pub struct SimulateArgs {
     /// The simulated robot's model (the plant).
     #[arg(long, alias = "plant", value_enum, default_value = "f")]
     pub model: ModelArg,
-    /// Robot parameters (TOML); the D3-1200 when absent. With --track: the
-    /// parameters the feedforward assumes, and the plant's unless --plant-params.
-    #[arg(long)]
-    pub params: Option<PathBuf>,
+    /// The robot.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Torques to apply (CSV with columns t, tau1, tau2, tau3; others are
     /// read past), t strictly increasing.
-    #[arg(long)]
+    #[arg(long, required_unless_present = "track", requires = "out")]
     pub input: Option<PathBuf>,
     /// The initial state th1,th2,th3,thd1,thd2,thd3 (rad, rad/s).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
@@ -244,23 +260,24 @@ pub struct SimulateArgs {
     pub out: Option<PathBuf>,
     /// Tracking experiment: the reference trajectory (CSV with t and the
     /// columns of --form).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "input")]
     pub track: Option<PathBuf>,
     /// The columns of the reference trajectory.
     #[arg(long = "form", alias = "input-form", value_enum, default_value = "mixed")]
     pub input_form: InputForm,
     /// Tracking: the model whose torques along the reference are fed forward.
-    #[arg(long, value_enum)]
+    #[arg(long, value_enum, requires = "track", conflicts_with = "input")]
     pub feedforward: Option<FeedforwardArg>,
     /// Tracking: the plant's parameters when they differ from --params
-    /// (a robot that is not what the feedforward assumes).
-    #[arg(long)]
+    /// (a robot that is not what the feedforward assumes; --params is then
+    /// only what the feedforward assumes).
+    #[arg(long, requires = "track", conflicts_with = "input")]
     pub plant_params: Option<PathBuf>,
     /// Tracking: joint stiffness (N m/rad), one value or three comma-separated.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, requires = "track", conflicts_with = "input")]
     pub kp: Option<Vec<f64>>,
     /// Tracking: joint damping (N m s/rad), one value or three comma-separated.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true, requires = "track", conflicts_with = "input")]
     pub kd: Option<Vec<f64>>,
     /// Viscous friction of the simulated robot's joints (N m s/rad), one
     /// value or three comma-separated: `tau_i - fv_i thd_i` reaches joint i.
@@ -273,7 +290,7 @@ pub struct SimulateArgs {
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub coulomb: Option<Vec<f64>>,
     /// Tracking: print the error statistics as JSON.
-    #[arg(long)]
+    #[arg(long, requires = "track", conflicts_with = "input")]
     pub json: bool,
     /// The plausibility checks.
     #[command(flatten)]
@@ -311,9 +328,9 @@ pub struct CompareArgs {
     /// columns (repeatable; listed after the --estimate columns).
     #[arg(long, value_enum)]
     pub model: Vec<ModelArg>,
-    /// Robot parameters for --model (TOML); the D3-1200 when absent.
-    #[arg(long)]
-    pub params: Option<PathBuf>,
+    /// The robot.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// The state columns --model reads.
     #[arg(long = "form", alias = "input-form", value_enum, default_value = "mixed")]
     pub input_form: InputForm,
@@ -333,9 +350,9 @@ pub struct TrajectoryArgs {
     /// Sample rate (Hz); the spec's `rate`, else 2000.
     #[arg(long)]
     pub rate: Option<f64>,
-    /// Robot parameters (TOML); the D3-1200 when absent.
-    #[arg(long)]
-    pub params: Option<PathBuf>,
+    /// The robot.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Output (CSV: t and the mixed-form columns).
     #[arg(long)]
     pub out: PathBuf,
@@ -369,9 +386,9 @@ pub struct SmoothArgs {
     /// log: an error.
     #[arg(long, default_value_t = 10.0)]
     pub max_gap: f64,
-    /// Robot parameters (TOML); the D3-1200 when absent.
-    #[arg(long)]
-    pub params: Option<PathBuf>,
+    /// The robot.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// The plausibility checks.
     #[command(flatten)]
     pub plausibility: PlausibilityArgs,
@@ -445,9 +462,9 @@ pub struct BaseParamsArgs {
     /// The model.
     #[arg(long, value_enum, default_value = "f")]
     pub model: ModelArg,
-    /// Robot parameters (TOML); the D3-1200 when absent.
-    #[arg(long)]
-    pub params: Option<PathBuf>,
+    /// The robot.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// The friction terms taken into account.
     #[arg(long, value_enum, default_value = "viscous+coulomb")]
     pub friction: FrictionArg,

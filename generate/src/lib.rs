@@ -14,6 +14,9 @@ use std::process::ExitCode;
 
 /// Runs the command; `Err` is an unusable argument, file or directory (exit 2).
 pub fn run(args: &GenerateArgs) -> Result<ExitCode, String> {
+    // Flags that depend on the value of --lang: clap declares conflicts and
+    // requirements between flags, not with one value of another, so these
+    // are checked here (each message names the language the flag is for).
     if args.lang == Lang::Rust && args.float.is_some() {
         return Err("--float applies to C; the Rust is generic over delta_runtime::Real (f64, f32)".into());
     }

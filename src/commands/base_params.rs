@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 /// `delta base-params`.
 pub fn run(args: &BaseParamsArgs) -> Result<ExitCode, String> {
-    let params = crate::params_file::load(args.params.as_deref())?;
+    let params = args.robot.load()?;
     let model = crate::lab::simulation::generated(args.model.model(), &params)?;
     let base = BaseParams::derive(model.as_ref(), &params, &free_columns(args.friction))?;
     let theta = base.values(&standard_values(&params));

@@ -187,7 +187,7 @@ impl CompareArgs {
             actual: &self.actual,
             estimate: &self.estimate,
             model: &self.model,
-            params: self.params.as_deref(),
+            params: self.robot.params.as_deref(),
             input_form: self.input_form,
         }
     }

@@ -42,7 +42,7 @@ fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &PlotArgs) -> Result<ExitCode, String> {
-    let inputs = [(Some(args.compare.input.as_path()), "--input"), (args.compare.params.as_deref(), "--params")];
+    let inputs = [(Some(args.compare.input.as_path()), "--input"), (args.compare.robot.params.as_deref(), "--params")];
     crate::io::outputs::check_not_an_input(&args.out, &inputs)?;
     if args.out.extension().and_then(|e| e.to_str()) != Some("svg") {
         return Err(format!("--out {}: the figure is SVG; name the file *.svg", args.out.display()));

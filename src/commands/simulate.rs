@@ -21,12 +21,12 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
         let inputs = [
             (args.input.as_deref(), "--input"),
             (args.track.as_deref(), "--track"),
-            (args.params.as_deref(), "--params"),
+            (args.robot.params.as_deref(), "--params"),
             (args.plant_params.as_deref(), "--plant-params"),
         ];
         crate::io::outputs::check_not_an_input(out, &inputs)?;
     }
-    let params = crate::params_file::load(args.params.as_deref())?;
+    let params = args.robot.load()?;
     let friction =
         Friction { viscous: per_joint(&args.viscous, "--viscous")?, coulomb: per_joint(&args.coulomb, "--coulomb")? };
     match &args.track {
@@ -66,17 +66,9 @@ fn per_joint(v: &Option<Vec<f64>>, flag: &str) -> Result<Option<[f64; 3]>, Strin
 
 /// Torques from a file, applied open loop.
 fn run_torques(args: &SimulateArgs, params: &Params, friction: &Friction) -> Result<ExitCode, String> {
-    for (given, flag) in [
-        (args.feedforward.is_some(), "--feedforward"),
-        (args.kp.is_some(), "--kp"),
-        (args.kd.is_some(), "--kd"),
-        (args.plant_params.is_some(), "--plant-params"),
-        (args.json, "--json"),
-    ] {
-        if given {
-            return Err(format!("{flag} belongs to the tracking experiment (--track)"));
-        }
-    }
+    // The tracking flags require --track (declared to clap, which refuses
+    // them here).
+    // clap makes sure of both: --input unless --track, and --out with it.
     let input = args.input.as_deref().ok_or("give --input TORQUES.csv (or --track TRAJECTORY.csv)")?;
     let out = args.out.as_deref().ok_or("give --out STATES.csv")?;
     let log = read_torques(input)?;

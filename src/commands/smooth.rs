@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &SmoothArgs) -> Result<ExitCode, String> {
-    let inputs = [(Some(args.input.as_path()), "--input"), (args.params.as_deref(), "--params")];
+    let inputs = [(Some(args.input.as_path()), "--input"), (args.robot.params.as_deref(), "--params")];
     crate::io::outputs::check_not_an_input(&args.out, &inputs)?;
     let settings = Settings { model: args.model, q: args.q, r: args.r, outlier: args.outlier };
     for (v, name) in [(args.q, "--q"), (args.r, "--r"), (args.outlier, "--outlier")] {
@@ -23,7 +23,7 @@ pub fn run(args: &SmoothArgs) -> Result<ExitCode, String> {
     if !(args.max_gap.is_finite() && args.max_gap >= 1.0) {
         return Err(format!("--max-gap must be a number of median steps, at least 1, not {}", args.max_gap));
     }
-    let params = crate::params_file::load(args.params.as_deref())?;
+    let params = args.robot.load()?;
     let cols = Columns::read(&args.input)?;
     let file = args.input.display();
     if cols.len() < 3 {

@@ -10,12 +10,12 @@ use std::process::ExitCode;
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
-    let inputs = [(Some(args.input.as_path()), "--input"), (args.params.as_deref(), "--params")];
+    let inputs = [(Some(args.input.as_path()), "--input"), (args.robot.params.as_deref(), "--params")];
     crate::io::outputs::check_not_an_input(&args.out, &inputs)?;
     if args.prefix.is_empty() || args.prefix.contains([',', '"', '\n']) {
         return Err(format!("--prefix must be a column name, not '{}'", args.prefix));
     }
-    let params = crate::params_file::load(args.params.as_deref())?;
+    let params = args.robot.load()?;
     let model: Box<dyn InverseDynamics<f64>> = match (args.implementation, args.model) {
         (ImplArg::Runtime, ModelArg::S) => Box::new(Simplified::new(&params).map_err(|e| e.to_string())?),
         (ImplArg::Runtime, ModelArg::F) => Box::new(Full::new(&params).map_err(|e| e.to_string())?),

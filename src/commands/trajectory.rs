@@ -16,9 +16,9 @@ fn sampled(spec: &Spec, rate: Option<f64>, p: &Params) -> Result<(Samples, f64),
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &TrajectoryArgs) -> Result<ExitCode, String> {
-    let inputs = [(args.spec.as_deref(), "--spec"), (args.params.as_deref(), "--params")];
+    let inputs = [(args.spec.as_deref(), "--spec"), (args.robot.params.as_deref(), "--params")];
     crate::io::outputs::check_not_an_input(&args.out, &inputs)?;
-    let params = crate::params_file::load(args.params.as_deref())?;
+    let params = args.robot.load()?;
     let (rows, rate) = match (args.preset.map(Preset::spec), &args.spec) {
         (Some(None), None) => {
             let rate = args.rate.unwrap_or(2000.0);

@@ -176,7 +176,12 @@ fn bad_input_is_refused_and_nothing_is_written() {
             vec!["--initial".into(), "0.4,NaN,0.4,0,0,0".into()],
             "value 2 (NaN) is not a finite number",
         ),
-        ("tracking-flag", good.clone(), vec!["--kp".into(), "10".into()], "--kp belongs to the tracking experiment"),
+        (
+            "tracking-flag",
+            good.clone(),
+            vec!["--kp".into(), "10".into()],
+            "the argument '--input <INPUT>' cannot be used with '--kp <KP>'",
+        ),
     ];
     for (name, csv, extra, message) in cases {
         let input = tmp(&format!("bad-{name}.csv"));

@@ -43,6 +43,10 @@ use std::sync::{Arc, Mutex, OnceLock};
 /// Why a stage failed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PipelineError {
+    /// Derivation failed: the Lagrangian's equations, a form's kinematics or
+    /// the checks on the derived graph (an output that reads an input it is
+    /// not given, a torque that is not linear in the accelerations).
+    Derive(Model, String),
     /// The optimiser rejected its own result (translation validation), or
     /// could not extract one.
     Optimize(Model, String, OptimizeError),
@@ -57,6 +61,7 @@ pub enum PipelineError {
 impl fmt::Display for PipelineError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            PipelineError::Derive(m, e) => write!(f, "{m}: derivation: {e}"),
             PipelineError::Optimize(m, entry, e) => write!(f, "{m}, {entry}: {e}"),
             PipelineError::Elaborate(m, e) => write!(f, "{m}: {e}"),
             PipelineError::UnknownEntry(m, name) => write!(f, "{m} has no entry point {name}"),
@@ -158,10 +163,10 @@ pub struct Derived {
 pub fn derive(model: Model) -> Result<Derived, PipelineError> {
     let entries = signatures()
         .iter()
-        .map(|s| build(model, s, None).map_err(|e| PipelineError::Elaborate(model, e)))
+        .map(|s| build(model, s, None).map_err(|e| PipelineError::Derive(model, e)))
         .collect::<Result<Vec<_>, _>>()?;
     for e in entries.iter().filter(|e| e.signature.kind == Kind::Regressor) {
-        check_linear(e).map_err(|m| PipelineError::Elaborate(model, format!("{}: {m}", e.signature.name)))?;
+        check_linear(e).map_err(|m| PipelineError::Derive(model, format!("{}: {m}", e.signature.name)))?;
     }
     Ok(Derived { model, entries })
 }
@@ -313,14 +318,14 @@ impl Derived {
                 } else {
                     let rewrite = |g: &Graph, ids: &[Id]| crate::optimize::normal_forms(g, ids, opts);
                     let e = build(self.model, &derived.signature, Some(&rewrite))
-                        .map_err(|m| PipelineError::Elaborate(self.model, m))?;
+                        .map_err(|m| PipelineError::Derive(self.model, m))?;
                     let (a, b) = (self.roots(derived)?, self.roots(&e)?);
                     let names: Vec<String> = derived.signature.outputs.iter().map(|o| o.name.clone()).collect();
                     crate::optimize::validate::validate((&derived.graph, &a), (&e.graph, &b), &names, &cases)
                         .map_err(|m| fail(OptimizeError::Validation(m.output, m.case, m.original, m.optimized)))?;
                     e
                 };
-                let outputs = e.outputs().map_err(|m| PipelineError::Elaborate(self.model, m))?;
+                let outputs = e.outputs().map_err(|m| PipelineError::Derive(self.model, m))?;
                 let hints = if e.signature.form == Form::Mixed { e.hints() } else { Vec::new() };
                 let o = optimize(&e.graph, &outputs, &hints, &cases, opts).map_err(fail)?;
                 Ok(OptimizedEntry {
