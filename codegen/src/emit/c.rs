@@ -4,7 +4,7 @@
 //! parenthesised expressions, one return point per function; `double` by
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
-use super::checks::{Domain, Step};
+use super::checks::{self, CheckSpelling, Operand, Step};
 use super::elaborate::{Block, Expr, Line};
 use super::selftest::{self, RobotTest, SelfTest};
 use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
@@ -21,7 +21,7 @@ pub fn folded_tolerance(float: Float) -> f64 {
         Float::F32 => 1e-6,
     }
 }
-use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
+use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, PARAMS, RELATIONS};
 use serde::Serialize;
 use tinytemplate::TinyTemplate;
 
@@ -287,43 +287,9 @@ impl CBackend {
 
     /// The C test of a check step and the status it returns when it fails.
     fn check_test(&self, m: &ModelProgram, e: &EntryProgram, step: &Step) -> Result<(String, Status), String> {
-        let sig = &e.signature;
-        let abs = if self.float == Float::F32 { "fabsf" } else { "fabs" };
-        let zero = if self.float == Float::F32 { "0.0f" } else { "0.0" };
-        Ok(match step {
-            Step::Domain(d, v) => {
-                let v = self.expr(v, 't', Some(sig))?;
-                let test = match d {
-                    Domain::NonZero => format!("{v} != {zero}"),
-                    Domain::NonNegative => format!("{v} >= {zero}"),
-                    Domain::Unit => format!("{abs}({v}) <= {}", self.lit(1.0)?),
-                };
-                (test, Status::Singular)
-            }
-            Step::Finite(js) => {
-                let tests: Vec<String> =
-                    js.iter().map(|&j| format!("isfinite({})", sig.guards[j].output.to_lowercase())).collect();
-                (tests.join(" && "), Status::Invalid)
-            }
-            Step::Guard(j) => {
-                let g = &sig.guards[*j];
-                let v = g.output.to_lowercase();
-                let tol = match e.guard_tolerances[*j] {
-                    Some(t) => format!("k->c[{}]", m.coefficients + t),
-                    None => zero.to_string(),
-                };
-                let test = match g.test {
-                    Test::AbsAtMost => format!("{abs}({v}) <= {tol}"),
-                    Test::AbsAbove => format!("{abs}({v}) > {tol}"),
-                    Test::Above => format!("{v} > {tol}"),
-                    // The tolerance of these guards is stored negated.
-                    Test::AtLeast => format!("{v} >= {tol}"),
-                    Test::Finite => return Err("a finiteness guard outside the results' test".into()),
-                };
-                (test, g.status)
-            }
-            Step::Run(_) | Step::Bind(..) => return Err("a step that computes is not a check".into()),
-        })
+        let t = checks::check_test(&e.signature, &e.guard_tolerances, step)?;
+        let spelling = CheckC { c: self, m, sig: &e.signature };
+        Ok((spelling.spell_test(&t)?, t.status))
     }
 
     fn model_files(&self, m: &ModelProgram) -> Result<Vec<File>, String> {
@@ -548,6 +514,37 @@ fn render<C: Serialize>(template: &str, ctx: &C) -> Result<String, String> {
     tt.set_default_formatter(&tinytemplate::format_unescaped);
     tt.add_template("t", template).map_err(|e| format!("C template: {e}"))?;
     tt.render("t", ctx).map_err(|e| format!("C template: {e}"))
+}
+
+/// The C spelling of a check test.
+struct CheckC<'a> {
+    c: &'a CBackend,
+    m: &'a ModelProgram,
+    sig: &'a Signature,
+}
+
+impl CheckSpelling for CheckC<'_> {
+    fn operand(&self, o: &Operand<'_>) -> Result<String, String> {
+        Ok(match o {
+            Operand::Value(v) => self.c.expr(v, 't', Some(self.sig))?,
+            Operand::Output(name) => name.to_lowercase(),
+            Operand::Tolerance(t) => format!("k->c[{}]", self.m.coefficients + t),
+            Operand::Zero => (if self.c.float == Float::F32 { "0.0f" } else { "0.0" }).to_string(),
+            Operand::One => self.c.lit(1.0)?,
+        })
+    }
+    fn abs(&self, v: &str) -> String {
+        format!("{}({v})", if self.c.float == Float::F32 { "fabsf" } else { "fabs" })
+    }
+    fn finite(&self, v: &str) -> String {
+        format!("isfinite({v})")
+    }
+    fn not_equal(&self) -> &'static str {
+        "!="
+    }
+    fn and(&self) -> &'static str {
+        " && "
+    }
 }
 
 impl super::Spelling for CBackend {

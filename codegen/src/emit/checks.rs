@@ -24,7 +24,7 @@
 
 use super::elaborate::{Block, Expr, Program, Stmt};
 use crate::op::Op;
-use crate::signature::{OutputKind, Signature, Test};
+use crate::signature::{OutputKind, Signature, Status, Test};
 use std::collections::{HashMap, HashSet};
 
 /// The largest magnitude an input may have (the runtime's, which the
@@ -121,6 +121,144 @@ pub fn plan(program: &Program, sig: &Signature) -> Result<Vec<Step>, String> {
         return Err(format!("{}: the state part needs a check the results do not make ({d:?} of {v:?})", sig.name));
     }
     Ok(p.steps)
+}
+
+/// A check step as the comparisons it makes, in no language: each backend
+/// spells the operands and operators ([`Comparison`]) and returns `status`
+/// when the conjunction fails.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckTest<'a> {
+    /// Every one must hold.
+    pub all: Vec<Comparison<'a>>,
+    /// What the entry point returns when one does not.
+    pub status: Status,
+    /// The guard's arm, when it names one (a mixed state's constraint).
+    pub arm: Option<u8>,
+}
+
+/// One comparison of a [`CheckTest`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Comparison<'a> {
+    /// `|lhs|` when `abs`, else `lhs`, against `rhs`.
+    Compare {
+        /// The value tested.
+        lhs: Operand<'a>,
+        /// Its magnitude is tested.
+        abs: bool,
+        /// How.
+        op: CompareOp,
+        /// The bound.
+        rhs: Operand<'a>,
+    },
+    /// The value is finite.
+    Finite(Operand<'a>),
+}
+
+/// An operand of a [`Comparison`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum Operand<'a> {
+    /// A value of the block (an operation's argument).
+    Value(&'a Expr),
+    /// The named output bound by [`Step::Bind`] (a guarded value or a result).
+    Output(&'a str),
+    /// Guard tolerance `k` of the entry point (the model's prepared
+    /// tolerances, [`crate::emit::EntryProgram::guard_tolerances`]).
+    Tolerance(usize),
+    /// The constant zero.
+    Zero,
+    /// The constant one.
+    One,
+}
+
+/// The comparison operators a check uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CompareOp {
+    /// `!=`
+    NotEqual,
+    /// `>=`
+    AtLeast,
+    /// `<=`
+    AtMost,
+    /// `>`
+    Above,
+}
+
+/// The comparisons of a check step of `sig`'s plan (`guard_tolerances` the
+/// entry point's); an error for a step that computes.
+pub fn check_test<'a>(
+    sig: &'a Signature,
+    guard_tolerances: &[Option<usize>],
+    step: &'a Step,
+) -> Result<CheckTest<'a>, String> {
+    use CompareOp::*;
+    let compare = |lhs, abs, op, rhs| Comparison::Compare { lhs, abs, op, rhs };
+    Ok(match step {
+        Step::Domain(d, v) => {
+            let v = Operand::Value(v);
+            let c = match d {
+                Domain::NonZero => compare(v, false, NotEqual, Operand::Zero),
+                Domain::NonNegative => compare(v, false, AtLeast, Operand::Zero),
+                Domain::Unit => compare(v, true, AtMost, Operand::One),
+            };
+            CheckTest { all: vec![c], status: Status::Singular, arm: None }
+        }
+        Step::Finite(js) => CheckTest {
+            all: js.iter().map(|&j| Comparison::Finite(Operand::Output(&sig.guards[j].output))).collect(),
+            status: Status::Invalid,
+            arm: None,
+        },
+        Step::Guard(j) => {
+            let g = &sig.guards[*j];
+            let v = Operand::Output(&g.output);
+            let tol = guard_tolerances.get(*j).copied().flatten().map_or(Operand::Zero, Operand::Tolerance);
+            let c = match g.test {
+                Test::AbsAtMost => compare(v, true, AtMost, tol),
+                Test::AbsAbove => compare(v, true, Above, tol),
+                Test::Above => compare(v, false, Above, tol),
+                // The tolerance of these guards is stored negated.
+                Test::AtLeast => compare(v, false, AtLeast, tol),
+                Test::Finite => return Err("a finiteness guard outside the results' test".into()),
+            };
+            CheckTest { all: vec![c], status: g.status, arm: g.arm }
+        }
+        Step::Run(_) | Step::Bind(..) => return Err("a step that computes is not a check".into()),
+    })
+}
+
+/// How a C-like backend (C, Structured Text) writes a [`CheckTest`]: its
+/// operands, `abs`, `isfinite`, the operators and the conjunction.
+pub trait CheckSpelling {
+    /// An operand.
+    fn operand(&self, o: &Operand<'_>) -> Result<String, String>;
+    /// `|v|`.
+    fn abs(&self, v: &str) -> String;
+    /// `v` is finite.
+    fn finite(&self, v: &str) -> String;
+    /// `!=` (the other operators are the same in C and Structured Text).
+    fn not_equal(&self) -> &'static str;
+    /// The conjunction, with its spaces.
+    fn and(&self) -> &'static str;
+
+    /// The test of `t`, which holds when the check passes.
+    fn spell_test(&self, t: &CheckTest<'_>) -> Result<String, String> {
+        let one = |c: &Comparison<'_>| -> Result<String, String> {
+            Ok(match c {
+                Comparison::Finite(v) => self.finite(&self.operand(v)?),
+                Comparison::Compare { lhs, abs, op, rhs } => {
+                    let l = self.operand(lhs)?;
+                    let l = if *abs { self.abs(&l) } else { l };
+                    let op = match op {
+                        CompareOp::NotEqual => self.not_equal(),
+                        CompareOp::AtLeast => ">=",
+                        CompareOp::AtMost => "<=",
+                        CompareOp::Above => ">",
+                    };
+                    format!("{l} {op} {}", self.operand(rhs)?)
+                }
+            })
+        };
+        Ok(t.all.iter().map(one).collect::<Result<Vec<_>, _>>()?.join(self.and()))
+    }
 }
 
 /// The comparisons one call makes on the way to its results, beside the

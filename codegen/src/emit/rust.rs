@@ -7,11 +7,11 @@
 //! signature, and an `InverseDynamics` implementation whose joint and
 //! Cartesian entry points go through the runtime's kinematics.
 
-use super::checks::{Domain, Step};
+use super::checks::{self, CompareOp, Comparison, Operand, Step};
 use super::elaborate::{Block, Expr, Line};
 use super::{module_name, type_name, Backend, EntryProgram, File, ModelProgram, Trig};
 use crate::op::Notation;
-use crate::signature::{param_spec, Form, Kind, OutputKind, Signature, Status, Test, PARAMS};
+use crate::signature::{param_spec, Form, Kind, OutputKind, Signature, Status, PARAMS};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -370,59 +370,67 @@ fn checked_body(e: &EntryProgram, names: &Names<'_>, trig: Trig) -> Result<Vec<T
                 let value = expr(value, names)?;
                 body.push(quote! { let #v = #value; });
             }
-            Step::Domain(d, value) => {
-                let v = expr(value, names)?;
-                let ok = match d {
-                    Domain::NonZero => quote! { #v != T::zero() },
-                    Domain::NonNegative => quote! { #v >= T::zero() },
-                    Domain::Unit => quote! { #v.abs() <= T::one() },
-                };
-                body.push(quote! {
-                    if !(#ok) {
-                        return Err(Error::Singular);
-                    }
-                });
-            }
-            Step::Finite(js) => {
-                let tests = js.iter().map(|&j| {
-                    let v = format_ident!("out_{}", sig.guards[j].output.to_lowercase());
-                    quote! { #v.is_finite() }
-                });
-                body.push(quote! {
-                    if !(#(#tests)&&*) {
-                        return Err(Error::InvalidInput);
-                    }
-                });
-            }
-            Step::Guard(j) => body.push(guard(e, *j)?),
+            check => body.push(check_step(e, check, names)?),
         }
     }
     Ok(body)
 }
 
-/// The test of guard `j` of the signature, returning its status when it
-/// fails.
-fn guard(e: &EntryProgram, j: usize) -> Result<TokenStream, String> {
-    let g = &e.signature.guards[j];
-    let v = format_ident!("out_{}", g.output.to_lowercase());
-    let error = rust_error(g.status, g.arm, &v)?;
-    let tol = match e.guard_tolerances[j] {
-        Some(k) => {
-            let k = Literal::usize_unsuffixed(k);
-            quote! { self.tol[#k] }
-        }
-        None => quote! { T::zero() },
+/// A check step of the plan: `if !(test) { return Err(..) }`, the test
+/// spelled from the language-neutral [`checks::check_test`].
+fn check_step(e: &EntryProgram, step: &Step, names: &Names<'_>) -> Result<TokenStream, String> {
+    let t = checks::check_test(&e.signature, &e.guard_tolerances, step)?;
+    let operand = |o: &Operand<'_>| -> Result<TokenStream, String> {
+        Ok(match o {
+            Operand::Value(v) => expr(v, names)?,
+            Operand::Output(name) => {
+                let v = format_ident!("out_{}", name.to_lowercase());
+                quote! { #v }
+            }
+            Operand::Tolerance(k) => {
+                let k = Literal::usize_unsuffixed(*k);
+                quote! { self.tol[#k] }
+            }
+            Operand::Zero => quote! { T::zero() },
+            Operand::One => quote! { T::one() },
+        })
     };
-    let ok = match g.test {
-        Test::AbsAtMost => quote! { #v.abs() <= #tol },
-        Test::AbsAbove => quote! { #v.abs() > #tol },
-        Test::Above => quote! { #v > #tol },
-        // The tolerance of these guards is stored negated.
-        Test::AtLeast => quote! { #v >= #tol },
-        Test::Finite => return Err("a finiteness guard outside the results' test".into()),
+    let tests = t
+        .all
+        .iter()
+        .map(|c| {
+            Ok(match c {
+                Comparison::Finite(v) => {
+                    let v = operand(v)?;
+                    quote! { #v.is_finite() }
+                }
+                Comparison::Compare { lhs, abs, op, rhs } => {
+                    let l = operand(lhs)?;
+                    let l = if *abs {
+                        quote! { #l.abs() }
+                    } else {
+                        l
+                    };
+                    let r = operand(rhs)?;
+                    match op {
+                        CompareOp::NotEqual => quote! { #l != #r },
+                        CompareOp::AtLeast => quote! { #l >= #r },
+                        CompareOp::AtMost => quote! { #l <= #r },
+                        CompareOp::Above => quote! { #l > #r },
+                    }
+                }
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let error = match step {
+        Step::Guard(j) => {
+            let v = format_ident!("out_{}", e.signature.guards[*j].output.to_lowercase());
+            rust_error(t.status, t.arm, &v)?
+        }
+        _ => rust_error(t.status, None, &format_ident!("_"))?,
     };
     Ok(quote! {
-        if !(#ok) {
+        if !(#(#tests)&&*) {
             return Err(#error);
         }
     })

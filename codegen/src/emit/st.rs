@@ -20,12 +20,12 @@
 //! tangent: `delta_finite` tests `ABS(v) <= max` (false for NaN and
 //! infinities), and `delta_atan2` is built on `ATAN`.
 
-use super::checks::{Domain, Step};
+use super::checks::{self, CheckSpelling, Operand, Step};
 use super::elaborate::{Block, Expr, Line};
 use super::selftest::{self, RobotTest, SelfTest};
 use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling};
 use crate::op::Op;
-use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, Test, PARAMS, RELATIONS};
+use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, PARAMS, RELATIONS};
 use delta_runtime::params::{PARAM_MAX, PARAM_MIN_POSITIVE};
 
 /// The longest line the files have: IEC 61131-3 sets no limit, but PLC
@@ -381,41 +381,9 @@ impl StBackend {
     /// The Structured Text test of a check step and the status it returns
     /// when it fails.
     fn check_test(&self, m: &ModelProgram, e: &EntryProgram, step: &Step) -> Result<(String, Status), String> {
-        let sig = &e.signature;
-        let zero = self.lit(0.0)?;
-        Ok(match step {
-            Step::Domain(d, v) => {
-                let v = self.expr(v, 't', Some(sig))?;
-                let test = match d {
-                    Domain::NonZero => format!("{v} <> {zero}"),
-                    Domain::NonNegative => format!("{v} >= {zero}"),
-                    Domain::Unit => format!("ABS({v}) <= {}", self.lit(1.0)?),
-                };
-                (test, Status::Singular)
-            }
-            Step::Finite(js) => {
-                let tests: Vec<String> =
-                    js.iter().map(|&j| format!("delta_finite(v_{})", sig.guards[j].output.to_lowercase())).collect();
-                (tests.join(" AND "), Status::Invalid)
-            }
-            Step::Guard(j) => {
-                let g = &sig.guards[*j];
-                let v = format!("v_{}", g.output.to_lowercase());
-                let tol = match e.guard_tolerances[*j] {
-                    Some(t) => format!("k.c[{}]", m.coefficients + t),
-                    None => zero,
-                };
-                let test = match g.test {
-                    Test::AbsAtMost => format!("ABS({v}) <= {tol}"),
-                    Test::AbsAbove => format!("ABS({v}) > {tol}"),
-                    Test::Above => format!("{v} > {tol}"),
-                    Test::AtLeast => format!("{v} >= {tol}"),
-                    Test::Finite => return Err("a finiteness guard outside the results' test".into()),
-                };
-                (test, g.status)
-            }
-            Step::Run(_) | Step::Bind(..) => return Err("a step that computes is not a check".into()),
-        })
+        let t = checks::check_test(&e.signature, &e.guard_tolerances, step)?;
+        let spelling = CheckSt { st: self, m, sig: &e.signature };
+        Ok((spelling.spell_test(&t)?, t.status))
     }
 
     fn model_file(&self, m: &ModelProgram) -> Result<File, String> {
@@ -642,6 +610,37 @@ fn declare(names: &[String], real: &str) -> String {
         s += &format!("    {} : {real};\n", chunk.join(", "));
     }
     s + "END_VAR\n"
+}
+
+/// The Structured Text spelling of a check test.
+struct CheckSt<'a> {
+    st: &'a StBackend,
+    m: &'a ModelProgram,
+    sig: &'a Signature,
+}
+
+impl CheckSpelling for CheckSt<'_> {
+    fn operand(&self, o: &Operand<'_>) -> Result<String, String> {
+        Ok(match o {
+            Operand::Value(v) => self.st.expr(v, 't', Some(self.sig))?,
+            Operand::Output(name) => format!("v_{}", name.to_lowercase()),
+            Operand::Tolerance(t) => format!("k.c[{}]", self.m.coefficients + t),
+            Operand::Zero => self.st.lit(0.0)?,
+            Operand::One => self.st.lit(1.0)?,
+        })
+    }
+    fn abs(&self, v: &str) -> String {
+        format!("ABS({v})")
+    }
+    fn finite(&self, v: &str) -> String {
+        format!("delta_finite({v})")
+    }
+    fn not_equal(&self) -> &'static str {
+        "<>"
+    }
+    fn and(&self) -> &'static str {
+        " AND "
+    }
 }
 
 impl Spelling for StBackend {
