@@ -2,9 +2,9 @@
 //! small builder with defaults that work, one call that writes the files,
 //! and errors as values naming what is wrong.
 
+use crate::elaborate::selftest::SelfTest;
 use crate::emit::c::CBackend;
 use crate::emit::rust::RustBackend;
-use crate::emit::selftest::SelfTest;
 use crate::emit::{Backend, File, Float, ModelProgram, Trig};
 use crate::models::Model;
 use crate::optimize::Options;

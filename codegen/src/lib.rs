@@ -27,20 +27,19 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod builder;
-pub(crate) mod diff;
-pub(crate) mod dsl;
+pub mod elaborate;
 pub mod emit;
 pub(crate) mod graph;
 pub(crate) mod mechanics;
 pub mod models;
-pub mod op;
-pub mod ops;
 pub mod optimize;
 pub mod params_file;
 pub mod pipeline;
 pub mod signature;
 
 pub use builder::{BuildError, Builder, Written};
+/// The operator table and the operation counts, public parts of the graph stage.
+pub use graph::{op, ops};
 pub use pipeline::PipelineError;
 
 #[cfg(test)]

@@ -15,7 +15,7 @@
 //! entry point solves its rate maps (`Phi_x xd = ...`) with the same
 //! determinant and reciprocal as the multipliers.
 
-use crate::diff::{gradient, time_derivative};
+use crate::graph::diff::{gradient, time_derivative};
 use crate::graph::{Graph, Id};
 
 /// The coordinates of a delta-like system: input node ids of `q`, `qd`, `qdd`

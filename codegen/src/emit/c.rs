@@ -4,11 +4,11 @@
 //! parenthesised expressions, one return point per function; `double` by
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
-use super::checks::{self, CheckSpelling, Operand, Step};
-use super::elaborate::{Block, Expr, Line};
-use super::selftest::{self, RobotTest, SelfTest};
 use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
-use crate::op::Notation;
+use crate::elaborate::checks::{self, CheckSpelling, Operand, Step};
+use crate::elaborate::selftest::{self, RobotTest, SelfTest};
+use crate::elaborate::{Block, Expr, Line};
+use crate::graph::op::Notation;
 use delta_runtime::params::{PARAM_MAX, PARAM_MIN_POSITIVE};
 
 /// How close, relative to the folded value, each parameter given to a
@@ -65,13 +65,13 @@ struct CommonCtx {
     selftest: bool,
     /// `fabs` or `fabsf`.
     fabs: &'static str,
-    /// The literal of [`super::checks::INPUT_BOUND`].
+    /// The literal of [`crate::elaborate::checks::INPUT_BOUND`].
     bound: String,
     /// `uint64_t` or `uint32_t`: the integer as wide as a `delta_real`.
     bits: &'static str,
     /// The mask of every bit but the sign, a C literal of that integer.
     magnitude_mask: String,
-    /// The bits of [`super::checks::INPUT_BOUND`], a C literal of that integer.
+    /// The bits of [`crate::elaborate::checks::INPUT_BOUND`], a C literal of that integer.
     bound_bits: String,
     /// The literal of [`PARAM_MAX`] and its bits.
     param_max: String,
@@ -178,7 +178,7 @@ impl CBackend {
 
     /// The lines of a per-evaluation block's statements.
     fn statements(&self, b: &Block, sig: &Signature) -> Result<Vec<String>, String> {
-        let single = |s: &super::elaborate::Stmt| -> Result<String, String> {
+        let single = |s: &crate::elaborate::Stmt| -> Result<String, String> {
             Ok(format!("const delta_real t{} = {};", s.temp, self.expr(&s.value, 't', Some(sig))?))
         };
         let mut lines = Vec::new();
@@ -235,7 +235,7 @@ impl CBackend {
         let mut body: Vec<String> = Vec::new();
         let mut depth = 0usize;
         let pad = |depth: usize| "    ".repeat(depth);
-        let steps = super::checks::plan(&e.program, sig)?;
+        let steps = crate::elaborate::checks::plan(&e.program, sig)?;
         for step in &steps {
             let (test, status) = match step {
                 Step::Run(b) => {
@@ -557,7 +557,7 @@ impl super::Spelling for CBackend {
     fn lit(&self, v: f64) -> Result<String, String> {
         CBackend::lit(self, v)
     }
-    fn call(&self, op: crate::op::Op) -> Result<String, String> {
+    fn call(&self, op: crate::graph::op::Op) -> Result<String, String> {
         match op.notation() {
             Notation::Call(f) => Ok(self.func(f)),
             _ => Err(format!("{op} is not a function")),
@@ -608,13 +608,13 @@ impl Backend for CBackend {
             trig_kernel,
             selftest,
             fabs: if self.float == Float::F32 { "fabsf" } else { "fabs" },
-            bound: self.lit(super::checks::INPUT_BOUND)?,
+            bound: self.lit(crate::elaborate::checks::INPUT_BOUND)?,
             bits: if self.float == Float::F32 { "uint32_t" } else { "uint64_t" },
             magnitude_mask: match self.float {
                 Float::F32 => "UINT32_C(0x7fffffff)".into(),
                 Float::F64 => "UINT64_C(0x7fffffffffffffff)".into(),
             },
-            bound_bits: self.bits_literal(super::checks::INPUT_BOUND),
+            bound_bits: self.bits_literal(crate::elaborate::checks::INPUT_BOUND),
             param_max: self.lit(PARAM_MAX)?,
             param_max_bits: self.bits_literal(PARAM_MAX),
         };

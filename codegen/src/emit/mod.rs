@@ -4,18 +4,18 @@
 
 pub mod c;
 mod c_trig;
-pub mod checks;
-pub mod elaborate;
 mod plcopen;
 pub mod rust;
-pub mod selftest;
 pub mod st;
 
+/// The check plan and the self-test plan the backends spell (defined by
+/// the elaboration stage; named here too, where the backends' users look).
+pub use crate::elaborate::program::{EntryProgram, ModelProgram};
+use crate::elaborate::Expr;
+pub use crate::elaborate::{checks, selftest};
+use crate::graph::op::{Notation, Op};
 use crate::models::Model;
-use crate::op::{Notation, Op};
-use crate::ops::OpCounts;
-use crate::signature::{Factor, Signature};
-use elaborate::{Expr, Program};
+use crate::signature::Signature;
 
 /// How a backend with infix operators and fully parenthesised expressions
 /// (C, Structured Text) spells the leaves and functions of an expression;
@@ -108,61 +108,6 @@ pub enum Trig {
     Poly,
     /// The math library's `sin` and `cos`, one call each.
     Libm,
-}
-
-/// One entry point, ready to be written.
-#[derive(Clone, Debug)]
-pub struct EntryProgram {
-    /// Its interface.
-    pub signature: Signature,
-    /// Its statements; coefficient `k[i]` is slot `i` of the model's `prepare`.
-    pub program: Program,
-    /// Per-evaluation operations of the torques alone (the model's work).
-    pub model_counts: OpCounts,
-    /// Per-evaluation operations of the input checks beyond the model's work.
-    pub check_counts: OpCounts,
-    /// For each guard of the signature, its tolerance's index in
-    /// [`ModelProgram::tolerances`] (`None`: compared with zero).
-    pub guard_tolerances: Vec<Option<usize>>,
-    /// The inputs (scalar names, `xd`, `thd2`) that neither the torques nor
-    /// a checked value read (M_s has no velocity terms, for one): a
-    /// non-finite value there would show nowhere, so they are tested before
-    /// any arithmetic.
-    pub unread_inputs: Vec<&'static str>,
-}
-
-/// One model, ready to be written: its entry points and the `prepare` step
-/// they share.
-#[derive(Clone, Debug)]
-pub struct ModelProgram {
-    /// Which model.
-    pub model: Model,
-    /// The entry points, in the model's order (the first is the plain mixed form).
-    pub entries: Vec<EntryProgram>,
-    /// Computes every coefficient slot once per robot; empty when parameters
-    /// are folded.
-    pub prepare: elaborate::Block,
-    /// Operations of `prepare`.
-    pub prepare_counts: OpCounts,
-    /// The number of coefficient slots.
-    pub coefficients: usize,
-    /// The guards' tolerances, each distinct one once: a factor of the
-    /// build's machine epsilon times a parameter-only value (a coefficient,
-    /// or a literal when folded), negated when the flag is set (for the
-    /// guards `v >= -tol`). They follow the coefficients.
-    pub tolerances: Vec<(Factor, elaborate::Expr, bool)>,
-    /// The parameter values, when folded into the code.
-    pub folded: Option<Vec<(String, f64)>>,
-    /// The cases of the on-target self-test (`delta_<m>_selftest` in C and
-    /// Structured Text), when it is emitted.
-    pub selftest: Option<selftest::SelfTest>,
-}
-
-impl ModelProgram {
-    /// The first entry point, whose counts the reports quote.
-    pub fn first(&self) -> Result<&EntryProgram, String> {
-        self.entries.first().ok_or_else(|| format!("{}: no entry point", self.model))
-    }
 }
 
 /// A file a backend writes: a path relative to the output directory, and its text.

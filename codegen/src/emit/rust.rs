@@ -7,10 +7,10 @@
 //! signature, and an `InverseDynamics` implementation whose joint and
 //! Cartesian entry points go through the runtime's kinematics.
 
-use super::checks::{self, CompareOp, Comparison, Operand, Step};
-use super::elaborate::{Block, Expr, Line};
 use super::{module_name, type_name, Backend, EntryProgram, File, ModelProgram, Trig};
-use crate::op::Notation;
+use crate::elaborate::checks::{self, CompareOp, Comparison, Operand, Step};
+use crate::elaborate::{Block, Expr, Line};
+use crate::graph::op::Notation;
 use crate::signature::{param_spec, Form, Kind, OutputKind, Signature, Status, PARAMS};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -290,7 +290,7 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
 /// infinite or beyond the bound is refused, so that no product of inputs
 /// overflows and no NaN reaches a comparison.
 fn input_bounds(sig: &Signature) -> TokenStream {
-    let bound = Literal::f64_unsuffixed(super::checks::INPUT_BOUND);
+    let bound = Literal::f64_unsuffixed(crate::elaborate::checks::INPUT_BOUND);
     let within: Vec<TokenStream> = sig
         .groups()
         .flat_map(|g| {
@@ -319,7 +319,7 @@ fn input_bounds(sig: &Signature) -> TokenStream {
 /// The statements of a block, one `let` per temporary, the sines and
 /// cosines through the table kernel with `Trig::Poly`.
 fn statements(b: &Block, names: &Names<'_>, trig: Trig) -> Result<Vec<TokenStream>, String> {
-    let single = |s: &super::elaborate::Stmt| {
+    let single = |s: &crate::elaborate::Stmt| {
         let t = format_ident!("t{}", s.temp);
         let v = expr(&s.value, names)?;
         Ok::<TokenStream, String>(quote! { let #t = #v; })
@@ -362,7 +362,7 @@ fn statements(b: &Block, names: &Names<'_>, trig: Trig) -> Result<Vec<TokenStrea
 fn checked_body(e: &EntryProgram, names: &Names<'_>, trig: Trig) -> Result<Vec<TokenStream>, String> {
     let sig = &e.signature;
     let mut body = Vec::new();
-    for step in &super::checks::plan(&e.program, sig)? {
+    for step in &crate::elaborate::checks::plan(&e.program, sig)? {
         match step {
             Step::Run(b) => body.extend(statements(b, names, trig)?),
             Step::Bind(name, value) => {

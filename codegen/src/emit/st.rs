@@ -20,11 +20,11 @@
 //! tangent: `delta_finite` tests `ABS(v) <= max` (false for NaN and
 //! infinities), and `delta_atan2` is built on `ATAN`.
 
-use super::checks::{self, CheckSpelling, Operand, Step};
-use super::elaborate::{Block, Expr, Line};
-use super::selftest::{self, RobotTest, SelfTest};
 use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling};
-use crate::op::Op;
+use crate::elaborate::checks::{self, CheckSpelling, Operand, Step};
+use crate::elaborate::selftest::{self, RobotTest, SelfTest};
+use crate::elaborate::{Block, Expr, Line};
+use crate::graph::op::Op;
 use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, PARAMS, RELATIONS};
 use delta_runtime::params::{PARAM_MAX, PARAM_MIN_POSITIVE};
 
@@ -153,7 +153,8 @@ impl StBackend {
              IF v = v THEN\n    delta_finite := ABS(v) <= {real}#{max};\nELSE\n    delta_finite := FALSE;\nEND_IF;\n\
              END_FUNCTION\n\n"
         );
-        let (bound, said) = (self.lit(super::checks::INPUT_BOUND)?, self.plain(super::checks::INPUT_BOUND)?);
+        let (bound, said) =
+            (self.lit(crate::elaborate::checks::INPUT_BOUND)?, self.plain(crate::elaborate::checks::INPUT_BOUND)?);
         s += &format!(
             "(* Whether three values are numbers of magnitude at most {said}, the bound on\n   \
              every input (SI units), so that no product of inputs overflows. *)\n\
@@ -334,7 +335,7 @@ impl StBackend {
         s += &format!("status := {};\n", status(Status::Ok));
         s += &format!("IF NOT ({within}) THEN\n    status := {};\nELSE\n", status(Status::Invalid));
         // Check, then compute: each check opens the branch of what follows it.
-        let steps = super::checks::plan(&e.program, sig)?;
+        let steps = crate::elaborate::checks::plan(&e.program, sig)?;
         let mut depth = 1usize;
         let pad = |depth: usize| "    ".repeat(depth);
         for step in &steps {

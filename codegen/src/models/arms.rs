@@ -1,7 +1,7 @@
 //! The geometry shared by every model (docs/model.md section 1), in the DSL.
 
 use super::Symbols;
-use crate::dsl::{Expr, Vec3};
+use crate::graph::dsl::{Expr, Vec3};
 use delta_runtime::params::Param as P;
 
 /// `sqrt(3) / 2`.

@@ -14,8 +14,8 @@
 //! 6. [`check_given`]: no output reads an input the entry point is not given.
 
 use super::{arms, full, kinematics, paper, simplified, Model, ModelGraph, Symbols, PARAMS};
-use crate::diff::time_derivative;
-use crate::dsl::{Ctx, Expr, Vec3};
+use crate::graph::diff::time_derivative;
+use crate::graph::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
 use crate::mechanics::{
     cofactors, equations, factorize, factorize_known, phi_x, torques, torques_scaled, Coordinates, Equations,
@@ -495,7 +495,7 @@ fn check_given(mg: &ModelGraph, model: Model) -> Result<(), String> {
 /// joint rates to `qd`, so symmetric; the tests hold the mirrored entries to
 /// differences of the torques).
 fn joint_mass(g: &mut Graph, tau: [Id; 3], thdd: [Id; 3]) -> [[Id; 3]; 3] {
-    let rows: Vec<Vec<Id>> = tau.iter().map(|&t| crate::diff::gradient(g, t, &thdd)).collect();
+    let rows: Vec<Vec<Id>> = tau.iter().map(|&t| crate::graph::diff::gradient(g, t, &thdd)).collect();
     std::array::from_fn(|i| std::array::from_fn(|j| rows[i.min(j)][i.max(j)]))
 }
 
@@ -546,12 +546,12 @@ fn regressor(g: &mut Graph, tau: [Id; 3], param: impl Fn(P) -> Id) -> Result<[[I
     let factors: Vec<Id> = STANDARD.iter().map(|s| param(s.factor)).collect();
     let mut y = [[zero; COLUMNS]; 3];
     for (i, row) in y.iter_mut().enumerate() {
-        let first = crate::diff::gradient(g, tau[i], &factors);
+        let first = crate::graph::diff::gradient(g, tau[i], &factors);
         for (k, s) in STANDARD.iter().enumerate() {
             let mut d = first[k];
             if let Some((lever, power)) = s.lever {
                 for n in 1..=power {
-                    d = crate::diff::gradient(g, d, &[param(lever)])[0];
+                    d = crate::graph::diff::gradient(g, d, &[param(lever)])[0];
                     let inv = g.constant(1.0 / f64::from(n));
                     d = g.mul(d, inv);
                 }

@@ -13,7 +13,7 @@
 
 use super::arms::elbow;
 use super::Symbols;
-use crate::dsl::{Expr, Vec3};
+use crate::graph::dsl::{Expr, Vec3};
 use delta_runtime::params::Param as P;
 
 /// The passive link of arm `i`: centre of mass `p_i` and direction `u_i`.

@@ -70,7 +70,7 @@
 
 use super::arms::{elbow, radial, ARM_AXES};
 use super::Symbols;
-use crate::dsl::{Expr, Vec3};
+use crate::graph::dsl::{Expr, Vec3};
 use delta_runtime::params::Param as P;
 
 /// One arm's inverse kinematics: `(sin th, cos th, D)`, and the terms of

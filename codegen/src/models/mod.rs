@@ -14,7 +14,7 @@ mod simplified;
 
 pub(crate) use derive::build;
 
-use crate::dsl::{Ctx, Expr, Vec3};
+use crate::graph::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
 use crate::signature::{self as sig, Signature};
 use std::fmt;
@@ -96,7 +96,7 @@ impl<'c> Symbols<'c> {
     /// The velocity of a scalar position quantity: its time derivative with
     /// `q` moving at `qd`.
     pub fn rate(&self, e: Expr<'c>) -> Expr<'c> {
-        let id = self.ctx.with_graph(|g| crate::diff::time_derivative(g, e.id(), &self.tangents));
+        let id = self.ctx.with_graph(|g| crate::graph::diff::time_derivative(g, e.id(), &self.tangents));
         self.ctx.expr(id)
     }
 

@@ -36,7 +36,7 @@
 use super::arms::{elbow, tangential};
 use super::full::{passive_link, platform_and_active_links};
 use super::Symbols;
-use crate::dsl::{Expr, Vec3};
+use crate::graph::dsl::{Expr, Vec3};
 use delta_runtime::params::Param as P;
 
 /// `(T_fp, V_fp)`, and the Lagrangian `T_fp - V_fp` as four parts whose
@@ -100,7 +100,7 @@ pub fn rotation_paper<'c>(s: &Symbols<'c>, i: usize) -> Expr<'c> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dsl::{Ctx, Vec3};
+    use crate::graph::dsl::{Ctx, Vec3};
     use crate::graph::Id;
     use crate::models::PARAMS;
     use crate::pipeline::validation::{robots, state, Rng};

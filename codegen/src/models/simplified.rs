@@ -9,7 +9,7 @@
 //! with the payload `m_p` added to `m0`.
 
 use super::Symbols;
-use crate::dsl::Expr;
+use crate::graph::dsl::Expr;
 use delta_runtime::params::Param as P;
 
 /// `(T_s, V_s)`.

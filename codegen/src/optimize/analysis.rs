@@ -8,7 +8,7 @@
 //! class with a constant that differs from the exact value.
 
 use super::language::{Leaf, Math};
-use crate::op::Op;
+use crate::graph::op::Op;
 use egg::{Analysis, DidMerge, EGraph, Id, Language};
 
 /// Facts about an e-class.

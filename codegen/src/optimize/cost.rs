@@ -3,8 +3,8 @@
 //! defaults are the operator table's ([`Op::default_weight`]).
 
 use super::language::Math;
-use crate::op::Op;
-use crate::ops::OpCounts;
+use crate::graph::op::Op;
+use crate::graph::ops::OpCounts;
 
 /// Weights per operator.
 ///

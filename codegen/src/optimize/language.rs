@@ -1,4 +1,4 @@
-//! The e-graph language: the operators of [`crate::op`], plus integer powers,
+//! The e-graph language: the operators of [`crate::graph::op`], plus integer powers,
 //! one root and the leaves.
 //!
 //! Leaves are constants ([`Constant`]) and typed [`Leaf`]s: an input, a
@@ -8,7 +8,7 @@
 //! `root` gathers all outputs so that they share one e-graph and one
 //! extraction.
 
-use crate::op::Op;
+use crate::graph::op::Op;
 use egg::{FromOp, FromOpError, Id, Language, Symbol};
 use std::fmt;
 use std::str::FromStr;
@@ -49,7 +49,7 @@ impl FromStr for Constant {
 /// `root` over all outputs, constants and leaf symbols.
 ///
 /// Written by hand rather than with `define_language!`, so that the operator
-/// set comes from the one table in [`crate::op`]: `(sin ?x)` parses because
+/// set comes from the one table in [`crate::graph::op`]: `(sin ?x)` parses because
 /// `sin` is a row there.
 #[derive(Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Clone)]
 pub enum Math {

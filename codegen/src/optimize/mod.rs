@@ -19,8 +19,8 @@ pub(crate) mod normal;
 pub mod rules;
 pub(crate) mod validate;
 
+use crate::graph::ops::{dag_counts_where, OpCounts};
 use crate::graph::{Graph, Id};
-use crate::ops::{dag_counts_where, OpCounts};
 use cost::CostModel;
 use rules::Group;
 use std::fmt;

@@ -30,11 +30,11 @@ pub use selftest::SYNTHETIC;
 pub use validation::OTHER_ROBOTS;
 pub(crate) mod validation;
 
-use crate::emit::elaborate::{elaborate, Expr};
+use crate::elaborate::{elaborate, Expr};
 use crate::emit::{EntryProgram, ModelProgram};
+use crate::graph::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::graph::{Graph, Id};
 use crate::models::{build, signatures, Model, ModelGraph};
-use crate::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::optimize::{optimize, OptimizeError, Options, Report};
 use crate::signature::{param_index, Factor, Form, Kind, OutputKind, Signature, Test, PARAMS};
 use std::fmt;

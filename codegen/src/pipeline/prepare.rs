@@ -7,9 +7,9 @@
 //! their own, optimised and validated on parameter sets, and turned back.
 
 use super::validation;
-use crate::emit::elaborate::{block, Block};
+use crate::elaborate::{block, Block};
+use crate::graph::ops::{dag_counts, OpCounts};
 use crate::graph::{Graph, Id, Node};
-use crate::ops::{dag_counts, OpCounts};
 use crate::optimize::{optimize, Case, Options};
 use crate::signature::{param_index, PARAMS};
 use std::collections::HashMap;

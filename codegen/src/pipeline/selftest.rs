@@ -9,7 +9,7 @@
 
 use super::validation::{param, state, Rng, Robot};
 use super::{Optimized, PipelineError};
-use crate::emit::selftest::{RobotTest, SelfCase};
+use crate::elaborate::selftest::{RobotTest, SelfCase};
 use crate::signature::{Form, Kind, OutputKind, Signature, Status, Test, GROUPS, PARAMS};
 use delta_runtime::params::Param;
 use delta_runtime::Params;

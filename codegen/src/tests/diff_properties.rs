@@ -1,7 +1,7 @@
 //! Gradients and time derivatives of random expressions agree with hyper-dual
 //! numbers evaluated on the same expressions.
 
-use crate::diff::{gradient, time_derivative};
+use crate::graph::diff::{gradient, time_derivative};
 use crate::graph::{Graph, Id};
 use num_dual::{DualNum, HyperDual64};
 use proptest::prelude::*;

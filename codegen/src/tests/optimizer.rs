@@ -1,9 +1,9 @@
 //! The optimiser: exact folding, extraction that counts sharing once,
 //! translation validation, determinism, and the operation-count targets.
 
+use crate::graph::op::Op;
 use crate::graph::Graph;
 use crate::models::Model;
-use crate::op::Op;
 use crate::optimize::analysis::{exact_add, exact_div, exact_mul};
 use crate::optimize::validate::{validate, Case};
 use crate::optimize::{convert, cost::CostModel, extract, optimize, split_counts, Options};

@@ -25,8 +25,8 @@ mod rebuild;
 #[cfg(test)]
 mod tests;
 
+use crate::graph::op::Op;
 use crate::graph::{Graph, Id, Node};
-use crate::op::Op;
 use coef::{is_zero, Coef, NP};
 use poly::{Mono, Poly};
 use std::collections::HashMap;

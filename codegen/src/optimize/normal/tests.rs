@@ -3,7 +3,7 @@
 //! form it must match (the cancellations that take M_f from 462 to 164).
 
 use super::Normalizer;
-use crate::diff::{gradient, time_derivative};
+use crate::graph::diff::{gradient, time_derivative};
 use crate::graph::{Graph, Id};
 use crate::models::Model;
 use crate::optimize::{split_counts, Options};

@@ -14,8 +14,8 @@
 //! assert!((v[0] - 2.0 * 1.0f64.cos()).abs() < 1e-15);
 //! ```
 
+use crate::graph::op::Op;
 use crate::graph::{Graph, Id, Node};
-use crate::op::Op;
 use std::collections::HashMap;
 
 /// The local partial derivatives of node `id` with respect to each of its

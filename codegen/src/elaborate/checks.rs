@@ -22,8 +22,8 @@
 //! so no value reaching a check is NaN and no product of inputs overflows:
 //! no comparison signals, and each check's status decides the result.
 
-use super::elaborate::{Block, Expr, Program, Stmt};
-use crate::op::Op;
+use super::{Block, Expr, Program, Stmt};
+use crate::graph::op::Op;
 use crate::signature::{OutputKind, Signature, Status, Test};
 use std::collections::{HashMap, HashSet};
 
@@ -521,7 +521,7 @@ impl Facts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::emit::elaborate::elaborate;
+    use crate::elaborate::elaborate;
     use crate::graph::Graph;
 
     /// A signature without guards (its outputs are not the test graphs').

@@ -4,7 +4,8 @@
 //! arrays each is given, which results it compares and with what bound.
 //! Each backend only spells it.
 
-use super::{Float, ModelProgram};
+use super::program::ModelProgram;
+use crate::emit::Float;
 use crate::signature::{Signature, Status};
 
 /// The tolerance of a self-test comparison in the double build, relative to

@@ -5,7 +5,7 @@
 //! optimiser's rules): its name in the e-graph language, its column in the
 //! operation counts, its arity, how emitted code writes it, its default cost
 //! weight, and its evaluation. The graph nodes (`graph::Node`), the
-//! e-graph language, the elaborated program, [`crate::ops::OpCounts`] and the
+//! e-graph language, the elaborated program, [`crate::graph::ops::OpCounts`] and the
 //! default cost model are all built on [`Op`], so adding an operator is one
 //! row here, its derivative, and (where a backend spells calls specially) its
 //! spelling there.

@@ -10,10 +10,18 @@
 //! - Statements come in the order of a depth-first walk from the outputs, so
 //!   a temporary is defined just before its first use (short live ranges).
 //! - Dead code never appears: only what the outputs reach is elaborated.
+//!
+//! Beside the statements, this stage holds the plans every backend spells:
+//! the checked order of an entry point and its check tests ([`checks`]),
+//! and the self-test's calls ([`selftest`]).
 
+pub mod checks;
+pub mod program;
+pub mod selftest;
+
+use crate::graph::op::Op;
+use crate::graph::ops::{dag_counts_where, OpCounts};
 use crate::graph::{Graph, Id, Node};
-use crate::op::Op;
-use crate::ops::{dag_counts_where, OpCounts};
 use std::collections::HashMap;
 
 /// An expression of the elaborated program.

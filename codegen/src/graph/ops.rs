@@ -1,8 +1,8 @@
 //! Operation counts of a graph: per kind, as a DAG (each shared node once) and
 //! as a tree (every use counted).
 
+use crate::graph::op::Op;
 use crate::graph::{Graph, Id, Node};
-use crate::op::Op;
 use std::fmt;
 use std::ops::{Index, IndexMut};
 

@@ -1,4 +1,8 @@
-//! The expression DAG: an arena of hash-consed nodes addressed by [`Id`]s.
+//! The graph stage: the operator table ([`op`]), the expression DAG (this
+//! module), the DSL the Lagrangians are written in ([`dsl`]),
+//! differentiation ([`diff`]) and operation counts ([`ops`]).
+//!
+//! The expression DAG is an arena of hash-consed nodes addressed by [`Id`]s.
 //!
 //! Building the same expression twice gives the same id, and construction folds
 //! locally (constants, `x + 0`, `x * 1`, `x * 0`, `-(-x)`, `x - x`, `x * x = x^2`)
@@ -17,7 +21,12 @@
 //! assert_eq!(g.eval(&[ab], &[2.0, 3.0], &[]), vec![6.0]);
 //! ```
 
-use crate::op::Op;
+pub(crate) mod diff;
+pub(crate) mod dsl;
+pub mod op;
+pub mod ops;
+
+use op::Op;
 use std::collections::HashMap;
 
 /// A node's address in its [`Graph`].
