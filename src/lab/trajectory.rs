@@ -65,7 +65,7 @@ pub struct Waypoint {
 pub struct Spec {
     /// Sample rate (Hz); the command line's `--rate` when absent.
     pub rate: Option<f64>,
-    /// The smallest accepted distance to a singular pose (see [`margins`]);
+    /// The smallest accepted distance to a singular pose (see [`margins`](crate::lab::samples::margins));
     /// 0.05 when absent.
     pub margin: Option<f64>,
     /// The default limits.

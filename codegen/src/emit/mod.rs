@@ -1,6 +1,8 @@
-//! Emitters: an optimised graph, elaborated once into straight-line
-//! statements ([`elaborate`]), written by a [`Backend`] for each target
-//! language ([`rust`], [`c`], [`st`]). A new target is a new backend, not a fork.
+//! Emitters: the programs of the elaboration stage ([`crate::elaborate`]:
+//! straight-line statements, the check and self-test plans), written by a
+//! [`Backend`] for each target language ([`rust`], [`c`], [`st`]). A
+//! backend only spells the plans: a new target is one file of spelling, not
+//! a fork.
 
 pub mod c;
 mod c_trig;
