@@ -162,7 +162,7 @@ pub enum Operand<'a> {
     /// The named output bound by [`Step::Bind`] (a guarded value or a result).
     Output(&'a str),
     /// Guard tolerance `k` of the entry point (the model's prepared
-    /// tolerances, [`crate::emit::EntryProgram::guard_tolerances`]).
+    /// tolerances, [`super::program::EntryProgram::guard_tolerances`]).
     Tolerance(usize),
     /// The constant zero.
     Zero,

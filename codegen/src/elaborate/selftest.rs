@@ -4,8 +4,9 @@
 //! arrays each is given, which results it compares and with what bound.
 //! Each backend only spells it.
 
-use super::program::ModelProgram;
-use crate::emit::Float;
+pub use super::program::{RobotTest, SelfCase, SelfTest};
+
+use super::program::{EntryProgram, Float};
 use crate::signature::{Signature, Status};
 
 /// The tolerance of a self-test comparison in the double build, relative to
@@ -13,63 +14,6 @@ use crate::signature::{Signature, Status};
 pub const TOL_F64: f64 = 1e-12;
 /// The same in the float build.
 pub const TOL_F32: f64 = 1e-4;
-
-/// One call of the self-test.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SelfCase {
-    /// The entry point it calls.
-    pub entry: String,
-    /// What the state is, for the comment beside it.
-    pub what: &'static str,
-    /// The inputs, in the signature's input order.
-    pub inputs: Vec<f64>,
-    /// The status the call must return.
-    pub status: Status,
-    /// On [`Status::Ok`], the primary outputs, then (for an entry point that
-    /// returns the other half of the state) the state outputs, each in the
-    /// signature's order; on a failure, zeros for the primary outputs (the
-    /// call must leave them as they were) and no state.
-    pub primary: Vec<f64>,
-    /// See `primary`.
-    pub state: Vec<f64>,
-}
-
-/// The cases of one robot of a model's self-test, and its parameters.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RobotTest {
-    /// Which robot, for the comment beside its block.
-    pub what: &'static str,
-    /// One value per entry of [`PARAMS`](crate::signature::PARAMS), in its order.
-    pub params: Vec<f64>,
-    /// The calls, in order.
-    pub cases: Vec<SelfCase>,
-}
-
-impl RobotTest {
-    /// The number of results the robot's cases compare, a status counted
-    /// as one: what they count when nothing agrees (prepare refused).
-    pub fn results(&self) -> usize {
-        self.cases.iter().map(|c| 1 + c.primary.len() + c.state.len()).sum()
-    }
-}
-
-/// Every case of one model's self-test: the robot the code is generated for
-/// and, unless its parameters are folded, a synthetic robot with every
-/// parameter non-zero and distinct (joint friction, rotor inertia, gear,
-/// payload, unequal masses), so that no term of the torques can be wrong
-/// unseen because the robot of `--params` has it at zero.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SelfTest {
-    /// The robots, the generated one first.
-    pub robots: Vec<RobotTest>,
-}
-
-impl SelfTest {
-    /// The number of calls.
-    pub fn cases(&self) -> usize {
-        self.robots.iter().map(|r| r.cases.len()).sum()
-    }
-}
 
 /// The bound of a comparison within `group` (the results of one array):
 /// `tol` relative to the group's largest magnitude, absolute below 1.
@@ -101,13 +45,18 @@ pub(crate) fn tolerance(float: Float) -> f64 {
     }
 }
 
-/// The calls of one robot of `m`'s self-test, in order, with the bounds of a `float` build.
-pub(crate) fn calls<'a>(m: &'a ModelProgram, test: &'a RobotTest, float: Float) -> Result<Vec<Call<'a>>, String> {
+/// The calls of one robot of a model's self-test (`entries` the model's
+/// entry points), in order, with the bounds of a `float` build.
+pub(crate) fn calls<'a>(
+    entries: &'a [EntryProgram],
+    test: &'a RobotTest,
+    float: Float,
+) -> Result<Vec<Call<'a>>, String> {
     let tol = tolerance(float);
     test.cases
         .iter()
         .map(|case| {
-            let entry = m.entries.iter().find(|e| e.signature.name == case.entry);
+            let entry = entries.iter().find(|e| e.signature.name == case.entry);
             let sig = &entry.ok_or(format!("the self-test calls {}, which is not emitted", case.entry))?.signature;
             let mut values = case.inputs.iter();
             let inputs =

@@ -401,7 +401,7 @@ impl CBackend {
             "        if (delta_{short}_prepare(&p, &k) != DELTA_OK) {{\n            bad += {};\n        }} else {{\n",
             test.results()
         );
-        for call in selftest::calls(m, test, self.float)? {
+        for call in selftest::calls(&m.entries, test, self.float)? {
             let sig = call.sig;
             s += &format!("            {{ /* {}: {}. */\n", sig.name, call.case.what);
             let mut args = vec!["&k".to_string()];

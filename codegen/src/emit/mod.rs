@@ -12,7 +12,7 @@ pub mod st;
 
 /// The check plan and the self-test plan the backends spell (defined by
 /// the elaboration stage; named here too, where the backends' users look).
-pub use crate::elaborate::program::{EntryProgram, ModelProgram};
+pub use crate::elaborate::program::{EntryProgram, Float, ModelProgram};
 use crate::elaborate::Expr;
 pub use crate::elaborate::{checks, selftest};
 use crate::graph::op::{Notation, Op};
@@ -62,34 +62,6 @@ pub(crate) trait Spelling {
                 }
             }
         })
-    }
-}
-
-/// Scalar type of the emitted code (C and Structured Text: the Rust is generic).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Float {
-    /// `double` (`LREAL`).
-    #[default]
-    F64,
-    /// `float` (`REAL`), with `f` literals and `sinf`, `cosf`, ... in C.
-    F32,
-}
-
-impl Float {
-    /// A literal of the build's type, exactly as the Rust `T::from_f64`
-    /// rounds it: `spell` writes the shortest round-trip digits of its
-    /// magnitude in the language's form, and a negative value is
-    /// parenthesised, `(-1.5)`.
-    pub(crate) fn literal(self, v: f64, spell: impl Fn(String) -> String) -> Result<String, String> {
-        if !v.is_finite() {
-            return Err(format!("cannot emit the non-finite constant {v}"));
-        }
-        let digits = match self {
-            Float::F64 => format!("{:?}", v.abs()),
-            Float::F32 => format!("{:?}", (v as f32).abs()),
-        };
-        let text = spell(digits);
-        Ok(if v.is_sign_negative() && v != 0.0 { format!("(-{text})") } else { text })
     }
 }
 

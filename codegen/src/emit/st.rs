@@ -444,7 +444,7 @@ impl StBackend {
         let robots = test
             .robots
             .iter()
-            .map(|r| Ok((r, selftest::calls(m, r, self.float)?)))
+            .map(|r| Ok((r, selftest::calls(&m.entries, r, self.float)?)))
             .collect::<Result<Vec<_>, String>>()?;
         // Every array the calls pass, once, by name (their sizes agree).
         let mut arrays: Vec<(String, usize)> = Vec::new();
