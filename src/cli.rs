@@ -248,7 +248,7 @@ pub struct SimulateArgs {
     /// The initial state th1,th2,th3,thd1,thd2,thd3 (rad, rad/s).
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub initial: Option<Vec<f64>>,
-    /// RK4 steps between consecutive sample times.
+    /// RK4 steps between consecutive sample times (1 to 1000).
     #[arg(long, default_value_t = 1)]
     pub substeps: usize,
     /// How the input torques are applied between their samples.
@@ -314,6 +314,18 @@ pub enum EntryArg {
 
 #[derive(Args, Debug)]
 pub struct CompareArgs {
+    /// The file and the estimates.
+    #[command(flatten)]
+    pub estimates: EstimatesArgs,
+    /// Print JSON: one object, or a list with an "estimate" field each.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A file's actual torques and the estimates to hold them against, shared by
+/// `delta compare` and `delta plot`.
+#[derive(Args, Debug)]
+pub struct EstimatesArgs {
     /// The file: torque columns and, for --model, the state columns of
     /// --form (other columns are read past).
     #[arg(long)]
@@ -334,9 +346,6 @@ pub struct CompareArgs {
     /// The state columns --model reads.
     #[arg(long = "form", alias = "input-form", value_enum, default_value = "mixed")]
     pub input_form: InputForm,
-    /// Print JSON: one object, or a list with an "estimate" field each.
-    #[arg(long)]
-    pub json: bool,
 }
 
 #[derive(Args, Debug)]
@@ -413,7 +422,7 @@ pub struct PlotArgs {
     /// The file and the estimates, as for `delta compare` (`path` reads only
     /// --input).
     #[command(flatten)]
-    pub compare: CompareArgs,
+    pub estimates: EstimatesArgs,
     /// Output (SVG).
     #[arg(long)]
     pub out: PathBuf,

@@ -2,7 +2,7 @@
 //! one or more estimates, error = actual - estimate, in the layout of the
 //! paper's Tables 3-5.
 
-use crate::cli::{CompareArgs, InputForm, ModelArg};
+use crate::cli::{CompareArgs, EstimatesArgs, InputForm, ModelArg};
 use crate::io::columns::Columns;
 use crate::io::trajectory_csv;
 use crate::lab::error_stats::ErrorStats;
@@ -179,7 +179,7 @@ pub fn statistics(loaded: &Loaded) -> Result<Vec<(String, ErrorStats)>, String> 
     Ok(out)
 }
 
-impl CompareArgs {
+impl EstimatesArgs {
     /// The selection of estimates the arguments make.
     pub fn selection(&self) -> Selection<'_> {
         Selection {
@@ -195,7 +195,7 @@ impl CompareArgs {
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &CompareArgs) -> Result<ExitCode, String> {
-    let loaded = load(&args.selection())?;
+    let loaded = load(&args.estimates.selection())?;
     let stats = statistics(&loaded)?;
     let stats: Vec<(&str, ErrorStats)> = stats.iter().map(|(n, s)| (n.as_str(), *s)).collect();
     if args.json {
@@ -214,7 +214,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode, String> {
         };
         println!("{v}");
     } else {
-        print!("{}", table(&args.actual, &stats));
+        print!("{}", table(&args.estimates.actual, &stats));
     }
     Ok(ExitCode::SUCCESS)
 }

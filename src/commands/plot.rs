@@ -42,7 +42,8 @@ fn padded(values: impl Iterator<Item = f64>) -> Range<f64> {
 
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &PlotArgs) -> Result<ExitCode, String> {
-    let inputs = [(Some(args.compare.input.as_path()), "--input"), (args.compare.robot.params.as_deref(), "--params")];
+    let inputs =
+        [(Some(args.estimates.input.as_path()), "--input"), (args.estimates.robot.params.as_deref(), "--params")];
     crate::io::outputs::check_not_an_input(&args.out, &inputs)?;
     if args.out.extension().and_then(|e| e.to_str()) != Some("svg") {
         return Err(format!("--out {}: the figure is SVG; name the file *.svg", args.out.display()));
@@ -50,9 +51,9 @@ pub fn run(args: &PlotArgs) -> Result<ExitCode, String> {
     // Everything is drawn into memory first: a failure writes nothing.
     let mut svg = String::new();
     match args.kind {
-        PlotKind::Torques => torques(&load(&args.compare.selection())?, &args.compare.actual, &mut svg)?,
-        PlotKind::Errors => errors(&load(&args.compare.selection())?, &args.compare.actual, &mut svg)?,
-        PlotKind::Path => path(&Columns::read(&args.compare.input)?, &mut svg)?,
+        PlotKind::Torques => torques(&load(&args.estimates.selection())?, &args.estimates.actual, &mut svg)?,
+        PlotKind::Errors => errors(&load(&args.estimates.selection())?, &args.estimates.actual, &mut svg)?,
+        PlotKind::Path => path(&Columns::read(&args.estimates.input)?, &mut svg)?,
     }
     std::fs::write(&args.out, svg).map_err(|e| format!("{}: cannot write: {e}", args.out.display()))?;
     Ok(ExitCode::SUCCESS)

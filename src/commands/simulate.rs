@@ -12,10 +12,15 @@ use delta_runtime::{CartesianState, JointState, Params};
 use std::path::Path;
 use std::process::ExitCode;
 
+/// The most RK4 steps `--substeps` may ask for between two samples.
+pub const MAX_SUBSTEPS: usize = 1000;
+
 /// Runs the command; `Err` is an unusable argument or file (exit 2).
 pub fn run(args: &SimulateArgs) -> Result<ExitCode, String> {
-    if args.substeps == 0 {
-        return Err("--substeps must be at least 1".into());
+    // Beyond a thousand RK4 steps per sample interval the step is far
+    // below what the dynamics need, and a long log would run for hours.
+    if !(1..=MAX_SUBSTEPS).contains(&args.substeps) {
+        return Err(format!("--substeps must be at least 1 and at most {MAX_SUBSTEPS}, not {}", args.substeps));
     }
     if let Some(out) = &args.out {
         let inputs = [

@@ -25,7 +25,11 @@ pub fn run(args: &TrajectoryArgs) -> Result<ExitCode, String> {
             (crate::lab::excitation::sample(rate, &params)?, rate)
         }
         (Some(Some(spec)), None) => sampled(&spec, args.rate, &params)?,
-        (None, Some(path)) => sampled(&read_spec(path)?, args.rate, &params)?,
+        // Every error of a spec names its file: the reader's (TOML, unknown
+        // keys) already do, the planner's (limits, waypoints, reach) get it here.
+        (None, Some(path)) => {
+            sampled(&read_spec(path)?, args.rate, &params).map_err(|e| format!("{}: {e}", path.display()))?
+        }
         _ => return Err("give one of --preset NAME or --spec FILE.toml".into()),
     };
     crate::io::logs::write_states(&args.out, &rows)?;

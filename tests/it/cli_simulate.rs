@@ -162,7 +162,18 @@ fn bad_input_is_refused_and_nothing_is_written() {
         ("text", good.replacen(&format!("0.001,{tau}"), "0.001,abc", 1), vec![], "'abc' is not a finite number"),
         ("one-row", holding_torques(1), vec![], "at least two"),
         ("empty", String::new(), vec![], "missing column 't'"),
-        ("substeps", good.clone(), vec!["--substeps".into(), "0".into()], "--substeps must be at least 1"),
+        (
+            "substeps",
+            good.clone(),
+            vec!["--substeps".into(), "0".into()],
+            "--substeps must be at least 1 and at most 1000, not 0",
+        ),
+        (
+            "substeps-many",
+            good.clone(),
+            vec!["--substeps".into(), "1001".into()],
+            "--substeps must be at least 1 and at most 1000, not 1001",
+        ),
         (
             "unreachable",
             good.clone(),

@@ -236,6 +236,8 @@ fn bad_specs_are_refused_by_name_and_nothing_is_written() {
         let out = tmp(&format!("bad-{name}.csv"));
         let o = delta(&["trajectory", "--spec", spec.to_str().unwrap(), "--out", out.to_str().unwrap()]);
         assert_refused(&o, &out, message, name);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&format!("{}: ", spec.display())), "{name}: the error names the spec file: {err}");
     }
     // The excitation preset checks its rate the same way.
     let out = tmp("bad-excitation-rate.csv");

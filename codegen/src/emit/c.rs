@@ -54,6 +54,7 @@ struct StatusCtx {
 struct CommonCtx {
     real: &'static str,
     real_note: &'static str,
+
     zero: &'static str,
     one: &'static str,
     statuses: Vec<StatusCtx>,
@@ -600,6 +601,7 @@ impl Backend for CBackend {
         let common = CommonCtx {
             real: self.real(),
             real_note: note,
+
             zero,
             one,
             statuses,

@@ -33,6 +33,10 @@
 #define DELTA_EINCONSISTENT 4 /* mixed state whose positions and angles violate the constraints */
 
 typedef float delta_real; /* float build */
+/* A constant of the build's type, for initialisers that compile under
+ * -Wconversion in either build: the double value of x, converted (in the
+ * float build rounded to float, as the generator rounds its own constants). */
+#define DELTA_R(x) ((delta_real)(x))
 
 /* Robot parameters, SI units, as in docs/model.md section 2. */
 typedef struct {
