@@ -450,6 +450,12 @@ pub struct IdentifyArgs {
     /// The friction terms fitted.
     #[arg(long, value_enum, default_value = "viscous+coulomb")]
     pub friction: FrictionArg,
+    /// Ranges for the masses, inertias, centres of mass and friction the
+    /// physical refit may change (TOML, `name = [min, max]`, e.g.
+    /// `m2 = [0.3, 0.5]`; `inf` for no upper bound), each inside the
+    /// physical range; a parameter held at one is reported.
+    #[arg(long, value_name = "FILE")]
+    pub bounds: Option<std::path::PathBuf>,
     /// The identified parameters (TOML, a complete parameter file).
     #[arg(long)]
     pub out: PathBuf,
@@ -477,6 +483,12 @@ pub struct BaseParamsArgs {
     /// The friction terms taken into account.
     #[arg(long, value_enum, default_value = "viscous+coulomb")]
     pub friction: FrictionArg,
+    /// Ranges for the masses, inertias, centres of mass and friction the
+    /// physical refit may change (TOML, `name = [min, max]`, e.g.
+    /// `m2 = [0.3, 0.5]`; `inf` for no upper bound), each inside the
+    /// physical range; a parameter held at one is reported.
+    #[arg(long, value_name = "FILE")]
+    pub bounds: Option<std::path::PathBuf>,
     /// Print as JSON.
     #[arg(long)]
     pub json: bool,

@@ -21,7 +21,7 @@ use crate::io::columns::Columns;
 use crate::io::trajectory_csv::required_columns;
 use crate::lab::base_params::{free_columns, BaseParams};
 use crate::lab::error_stats::ErrorStats;
-use crate::lab::refit::{physical, Physical};
+use crate::lab::refit::{physical, Bounds, Physical};
 use crate::lab::simulation::Dynamics;
 use delta_codegen::emit::checks::INPUT_BOUND;
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
@@ -69,14 +69,25 @@ pub struct Fit {
 
 /// Runs the command.
 pub fn run(args: &IdentifyArgs) -> Result<ExitCode, String> {
-    let inputs = [(Some(args.input.as_path()), "--input"), (Some(args.params.as_path()), "--params")];
+    let inputs = [
+        (Some(args.input.as_path()), "--input"),
+        (Some(args.params.as_path()), "--params"),
+        (args.bounds.as_deref(), "--bounds"),
+    ];
     crate::io::outputs::check_not_an_input(&args.out, &inputs)?;
     let nominal = crate::params_file::load(Some(&args.params))?;
     let model = crate::lab::simulation::generated(args.model.model(), &nominal)?;
     let samples = read_log(args, &nominal)?;
     let base = BaseParams::derive(model.as_ref(), &nominal, &free_columns(args.friction))?;
     let fit = fit(model.as_ref(), &nominal, &base, &samples, &args.input.display().to_string())?;
-    let Physical { params: identified, mut warnings, at_floor } = physical(&nominal, &base, &fit.theta)?;
+    let bounds = match &args.bounds {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+            Bounds::parse(&path.display().to_string(), &text, &nominal)?
+        }
+        None => Bounds::default(),
+    };
+    let Physical { params: identified, mut warnings, at_floor } = physical(&nominal, &base, &fit.theta, &bounds)?;
     let why = nonphysical(&fit, &base, &at_floor);
     if !why.is_empty() {
         let cause = if looks_flipped(&fit) {

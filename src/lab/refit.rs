@@ -15,9 +15,10 @@ use nalgebra::{DMatrix, DVector};
 /// their nominal value, inertias and friction non-negative, centres of mass
 /// on their links: a parameter the data push to its bound is held there, and
 /// said in a warning. The geometry, `kr` and `g` are never changed.
-pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Physical, String> {
+/// `bounds` narrows the range of any of them (`--bounds FILE`).
+pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64], user: &Bounds) -> Result<Physical, String> {
     let scale: Vec<f64> = FREE.iter().map(|n| nominal.get(*n).abs().max(floor(*n))).collect();
-    let bounds: Vec<(f64, f64)> = FREE.iter().map(|&n| bound(nominal, n)).collect();
+    let bounds: Vec<(f64, f64)> = FREE.iter().map(|&n| user.narrow(n, bound(nominal, n))).collect();
     let mut p = *nominal;
     let mut held = vec![false; FREE.len()];
     for _ in 0..100 {
@@ -64,7 +65,10 @@ pub fn physical(nominal: &Params, base: &BaseParams, theta: &[f64]) -> Result<Ph
         .iter()
         .zip(&held)
         .filter(|(_, h)| **h)
-        .map(|(n, _)| format!("the data push {n} to its bound ({}); it is held there", p.get(*n)))
+        .map(|(n, _)| {
+            let from = if user.get(*n).is_some() { " (from --bounds)" } else { "" };
+            format!("the data push {n} to its bound ({}){from}; it is held there", p.get(*n))
+        })
         .collect();
     for (j, r) in c.iter().enumerate() {
         if r.abs() > 1e-6 * theta[j].abs().max(1e-9) {
@@ -135,7 +139,56 @@ fn floor(p: Param) -> f64 {
     }
 }
 
-/// The range `p` is held in.
+/// The ranges a user sets for free parameters (`delta identify --bounds
+/// FILE`): a TOML table of `name = [min, max]` (docs/model.md names, `inf`
+/// for no upper bound), each inside the parameter's physical range.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Bounds {
+    ranges: Vec<(Param, f64, f64)>,
+}
+
+impl Bounds {
+    /// The bounds in `text`, the contents of the file called `file`, for the
+    /// nominal robot `nominal`; every error names the file and the key.
+    pub fn parse(file: &str, text: &str, nominal: &Params) -> Result<Bounds, String> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| format!("{file}: {}", e.to_string().trim_end()))?;
+        let free: Vec<&str> = FREE.iter().map(|p| p.name()).collect();
+        let mut ranges = Vec::new();
+        for (key, value) in &table {
+            let at = format!("{file}: {key}");
+            let p = Param::from_name(key).ok_or(format!("{at}: not a parameter (docs/model.md section 2)"))?;
+            if !FREE.contains(&p) {
+                return Err(format!("{at}: identification does not change it (it changes {})", free.join(", ")));
+            }
+            let number = |v: &toml::Value| v.as_float().or(v.as_integer().map(|i| i as f64));
+            let pair = value.as_array().filter(|a| a.len() == 2).and_then(|a| Some((number(&a[0])?, number(&a[1])?)));
+            let (lo, hi) = pair.ok_or(format!("{at}: give [min, max], two numbers"))?;
+            if !(lo.is_finite() && !hi.is_nan() && lo <= hi) {
+                return Err(format!("{at}: [{lo}, {hi}] is not a range (a finite min, not above max)"));
+            }
+            let (plo, phi) = bound(nominal, p);
+            if hi < plo || lo > phi {
+                return Err(format!(
+                    "{at}: [{lo}, {hi}] holds no physical value (the physical range is [{plo}, {phi}])"
+                ));
+            }
+            ranges.push((p, lo, hi));
+        }
+        Ok(Bounds { ranges })
+    }
+
+    /// The user's range for `p`, if the file gives one.
+    pub fn get(&self, p: Param) -> Option<(f64, f64)> {
+        self.ranges.iter().find(|r| r.0 == p).map(|r| (r.1, r.2))
+    }
+
+    /// The physical range of `p` narrowed to the user's.
+    fn narrow(&self, p: Param, (lo, hi): (f64, f64)) -> (f64, f64) {
+        self.get(p).map_or((lo, hi), |(a, b)| (lo.max(a), hi.min(b)))
+    }
+}
+
+/// The physical range `p` is held in.
 fn bound(nominal: &Params, p: Param) -> (f64, f64) {
     match p {
         Param::M0 | Param::M1 | Param::M2 => (1e-3 * nominal.get(p), f64::INFINITY),

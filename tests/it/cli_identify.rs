@@ -274,3 +274,45 @@ fn sign_flipped_torques_are_refused_as_not_physical_unless_allowed() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("written although the fit is not physical"));
     assert!(out.exists());
 }
+
+#[test]
+fn bounds_hold_a_parameter_and_say_so_and_bad_bounds_are_refused_by_key() {
+    let (log, _) = excitation_log("bounds", 0.0);
+    let out = tmp("bounds-identified.toml");
+    let bounds = tmp("bounds.toml");
+    // The platform mass the data ask for is above 1 kg (the truth's m0 and
+    // m_p are 1.1 and 0.3 kg): held at 1, and said; no upper bound on I3.
+    std::fs::write(&bounds, "m0 = [0.5, 1.0]\nI3 = [0.0, inf]\n").unwrap();
+    let (l, o, b) = (log.to_str().unwrap(), out.to_str().unwrap(), bounds.to_str().unwrap());
+    let text = run_ok(&["identify", "--input", l, "--params", NOMINAL, "--bounds", b, "--out", o, "--json"]);
+    let report: Value = serde_json::from_str(&text).unwrap();
+    let warnings: Vec<&str> = report["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+    assert!(
+        warnings.iter().any(|w| w.contains("the data push m0 to its bound (1) (from --bounds); it is held there")),
+        "{warnings:?}"
+    );
+    let identified = delta_codegen::params_file::load(Some(&out)).unwrap();
+    assert_eq!(identified.m0, 1.0);
+    for (name, file, message) in [
+        ("unknown", "mass = [0.1, 0.2]\n", "mass: not a parameter"),
+        ("geometry", "l1 = [0.3, 0.4]\n", "l1: identification does not change it"),
+        ("one-number", "m2 = [0.5]\n", "m2: give [min, max], two numbers"),
+        ("inverted", "m2 = [0.5, 0.1]\n", "m2: [0.5, 0.1] is not a range"),
+        (
+            "unphysical",
+            "a1 = [0.5, 0.6]\n",
+            "a1: [0.5, 0.6] holds no physical value (the physical range is [0, 0.375])",
+        ),
+        ("not-toml", "m2 = [0.1, \n", "bad-unknown"),
+    ] {
+        let path = tmp(&format!("bad-{name}.toml"));
+        std::fs::write(&path, file).unwrap();
+        let bad_out = tmp(&format!("bad-bounds-{name}.toml"));
+        let p = path.to_str().unwrap();
+        let args = ["identify", "--input", l, "--params", NOMINAL, "--bounds", p, "--out", bad_out.to_str().unwrap()];
+        let o = delta(&args);
+        let message = if name == "not-toml" { p } else { message };
+        assert_refused(&o, &bad_out, message, name);
+        assert!(String::from_utf8_lossy(&o.stderr).contains(&format!("{p}: ")), "{name}: names the file");
+    }
+}
