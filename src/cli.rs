@@ -124,16 +124,17 @@ impl RobotArgs {
 /// read joint angles.
 #[derive(Args, Clone, Copy, Debug)]
 pub struct PlausibilityArgs {
-    /// Warn instead of refusing joint angles beyond one turn (2 pi rad),
-    /// the check that catches angles in degrees.
+    /// Warn instead of refusing joint angles beyond one turn (2 pi rad) or
+    /// outside the range the robot's arms reach, the checks that catch
+    /// angles in degrees.
     #[arg(long)]
     pub no_plausibility: bool,
 }
 
 impl PlausibilityArgs {
-    /// The checks as this command runs them.
-    pub fn checks(self) -> crate::io::plausible::Plausibility {
-        crate::io::plausible::Plausibility::new(self.no_plausibility)
+    /// The checks as this command runs them, for the robot `p`.
+    pub fn checks(self, p: &delta_runtime::Params) -> crate::io::plausible::Plausibility {
+        crate::io::plausible::Plausibility::new(self.no_plausibility, p)
     }
 }
 

@@ -17,7 +17,7 @@
 //! ```
 //!
 //! Each model's type has one method per entry point of its signature
-//! (`tau_mixed`, `tau_mixed_with_force`, `tau_joint`, `tau_cartesian`,
+//! (`tau_mixed`, `tau_mixed_ext`, `tau_joint`, `tau_cartesian`,
 //! `tau_cartesian_and_joint`, ...); a controller calls them directly, and
 //! errors are values:
 //!
@@ -31,7 +31,7 @@
 //! let tau = model.tau_mixed(&rest)?;
 //! assert!((tau[1] + 5.22870).abs() < 1e-5);
 //! // An upward force of 10 N on the platform takes load off the motors.
-//! let lighter = model.tau_mixed_with_force(&rest, &[0.0, 0.0, 10.0])?;
+//! let lighter = model.tau_mixed_ext(&rest, Some([0.0, 0.0, 10.0]))?;
 //! assert!(lighter[0] > tau[0]);
 //! // A state whose angles do not match its position is refused, arm named.
 //! let wrong = MixedState { th: [0.0; 3], ..rest };

@@ -1,12 +1,20 @@
 //! # delta-runtime
 //!
 //! What a delta-robot controller links: robot [`Params`], the [`Real`] scalar
-//! trait, kinematics, the error type, and the hand-derived inverse dynamics of
-//! the simplified model M_s and the full model M_f (see `docs/model.md`), which are
-//! also the reference the generated code is checked against.
+//! trait, kinematics, the error type, the traits the models implement
+//! ([`InverseDynamics`], [`ForwardDynamics`], [`Regressor`]), and the
+//! hand-derived inverse dynamics of the simplified model M_s and the full
+//! model M_f (see `docs/model.md`).
+//!
+//! A controller calls the generated models (the crate `delta-generated`, or
+//! the code a `build.rs` writes with `delta-codegen`), which are several
+//! times faster. The hand-derived ones here are the reference
+//! implementation: written to be read against `docs/model.md`, and the oracle
+//! the generated code is tested against. Both have the same method names.
 //!
 //! ```
-//! use delta_runtime::{Full, InverseDynamics, Params, CartesianState};
+//! use delta_runtime::{CartesianState, Full, InverseDynamics, Params};
+//! // The reference implementation of M_f.
 //! let model = Full::<f64>::new(&Params::d3_1200())?;
 //! let at_rest = CartesianState { x: [0.0, 0.0, -0.9], xd: [0.0; 3], xdd: [0.0; 3] };
 //! let tau = model.tau_cartesian(&at_rest)?;

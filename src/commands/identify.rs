@@ -163,7 +163,7 @@ fn read_log(args: &IdentifyArgs, p: &Params) -> Result<Vec<Sample>, String> {
         return Err(format!("{file}: line 1: the force columns hx,hy,hz come all three or not at all"));
     }
     cols.say_used(&[&state_ix[..], &measured_ix[..], &force_ix[..]].concat());
-    let checks = args.plausibility.checks();
+    let checks = args.plausibility.checks(p);
     let mut samples = Vec::with_capacity(cols.len());
     for row in 0..cols.len() {
         let line = cols.line(row);

@@ -4,6 +4,7 @@
 use crate::cli::{InputForm, SimulateArgs};
 use crate::io::columns::check_follows;
 use crate::io::logs::{read_torques, write_states_with};
+use crate::io::progress::Progress;
 use crate::io::trajectory_csv;
 use crate::lab::simulation::{generated, interpolate, simulate, Dynamics, Phase, Run};
 use crate::lab::tracking::{track, Gains, Reference};
@@ -78,7 +79,7 @@ fn run_torques(args: &SimulateArgs, params: &Params, friction: &Friction) -> Res
     let out = args.out.as_deref().ok_or("give --out STATES.csv")?;
     let log = read_torques(input)?;
     crate::io::plausible::time_steps(&input.display(), &log.times);
-    let checks = args.plausibility.checks();
+    let checks = args.plausibility.checks(params);
     let initial = match (args.initial.as_deref(), log.first_state) {
         (Some(v), _) => {
             let initial = initial_phase(v)?;
@@ -103,7 +104,12 @@ fn run_torques(args: &SimulateArgs, params: &Params, friction: &Friction) -> Res
     plant
         .forward_joint(&initial.th, &initial.thd, &torques[0])
         .map_err(|e| format!("--initial: the initial state cannot be simulated: {e}"))?;
-    let mut drive = |t: f64, _: &Phase| Ok(interpolate(&times, &torques, t, args.interpolate));
+    let progress =
+        Progress::over("simulating", times.first().copied().unwrap_or(0.0), times.last().copied().unwrap_or(0.0));
+    let mut drive = |t: f64, _: &Phase| {
+        progress.at(t);
+        Ok(interpolate(&times, &torques, t, args.interpolate))
+    };
     let run = simulate(plant.as_ref(), initial, &times, args.substeps, &mut drive)?;
     finish(&run, params, out)
 }
@@ -125,13 +131,15 @@ fn run_tracking(args: &SimulateArgs, params: &Params, friction: &Friction, path:
     let plant_params = friction.on(&plant_params);
     let reference = read_reference(path, args.input_form, params)?;
     crate::io::plausible::time_steps(&path.display(), &reference.times);
-    let checks = args.plausibility.checks();
+    let checks = args.plausibility.checks(params);
     for (n, s) in reference.states.iter().enumerate() {
         checks.angles(&format_args!("{}: line {}", path.display(), n + 2), &s.th)?;
     }
     let plant = generated(args.model.model(), &plant_params)?;
     let ff: Option<Box<dyn Dynamics>> = feedforward.model().map(|m| generated(m.model(), params)).transpose()?;
-    let result = track(plant.as_ref(), ff.as_deref(), &reference, gains, args.substeps)?;
+    let span = (reference.times.first().copied().unwrap_or(0.0), reference.times.last().copied().unwrap_or(0.0));
+    let progress = Progress::over("tracking", span.0, span.1);
+    let result = track(plant.as_ref(), ff.as_deref(), &reference, gains, args.substeps, &|t| progress.at(t))?;
     let code = match &args.out {
         Some(out) => finish(&result.run, &plant_params, out)?,
         None => report_stop(&result.run),
@@ -165,7 +173,7 @@ fn finish(run: &Run, params: &Params, out: &Path) -> Result<ExitCode, String> {
         // The platform through the runtime's kinematics, independent of the
         // generated forward dynamics that produced the joint state.
         let m = joint_to_mixed(params, &js).map_err(|e| format!("t = {}: no platform state: {e}", s.t))?;
-        rows.push((s.t, m, s.tau.iter().map(|v| v.to_string()).collect()));
+        rows.push((s.t, m, s.tau.iter().map(|&v| crate::io::numbers::cell(v)).collect()));
     }
     // The torques the plant received at each sample, so that the file is a
     // complete log: `delta identify` and `delta compare` read it as it is.

@@ -44,7 +44,7 @@ pub fn run(args: &SmoothArgs) -> Result<ExitCode, String> {
             th[j].push(v[1 + j]);
         }
     }
-    let checks = args.plausibility.checks();
+    let checks = args.plausibility.checks(&params);
     for row in 0..cols.len() {
         let th = [th[0][row], th[1][row], th[2][row]];
         checks.angles(&format_args!("{file}: line {}", cols.line(row)), &th)?;

@@ -39,7 +39,7 @@ pub fn run(args: &TorqueArgs) -> Result<ExitCode, String> {
         return Err(format!("--consistency-tol must be a positive number, not {tol}"));
     }
     let rows = trajectory_csv::read(&args.input, args.input_form)?;
-    let checks = args.plausibility.checks();
+    let checks = args.plausibility.checks(&params);
     let angles = match args.input_form {
         InputForm::Mixed => Some(9),
         InputForm::Joint => Some(0),
@@ -218,6 +218,6 @@ fn carried_columns(args: &TorqueArgs, rows: &[Row]) -> Result<Option<trajectory_
     if rows.iter().all(|r| r.t.is_none()) {
         return Ok(None);
     }
-    let t = rows.iter().map(|r| vec![r.t.map_or(String::new(), |t| t.to_string())]).collect();
+    let t = rows.iter().map(|r| vec![r.t.map_or(String::new(), crate::io::numbers::cell)]).collect();
     Ok(Some((vec!["t".into()], t)))
 }

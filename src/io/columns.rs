@@ -1,6 +1,7 @@
-//! A CSV file read as named columns, for the commands that pick the columns
-//! they need out of a wider file (`delta compare`): every error names the
-//! file, the line and the column.
+//! The one CSV reader: a file read as named columns, from which every
+//! command picks the columns it needs (trajectory files, torque logs, the
+//! columns `compare`, `plot`, `smooth` and `identify` read) and reads past
+//! the rest. Every error names the file, the line and the column.
 
 use std::path::Path;
 
@@ -67,16 +68,19 @@ impl Columns {
         let header: Vec<String> =
             reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
         if header.iter().all(String::is_empty) {
-            return Err(format!("{file}: the file is empty (no header line)"));
+            return Err(format!("{file}: line 1: the file is empty (no header line)"));
         }
         for (k, h) in header.iter().enumerate() {
             if header[..k].contains(h) {
                 return Err(format!("{file}: line 1, column {}: column '{h}' appears twice", k + 1));
             }
         }
-        let mut rows = Vec::new();
+        let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
         for record in reader.records() {
-            let record = record.map_err(|e| format!("{file}: {e}"))?;
+            let record = record.map_err(|e| match e.position() {
+                Some(p) => format!("{file}: line {}: {e}", p.line()),
+                None => format!("{file}: after line {}: {e}", rows.last().map_or(1, |r| r.0)),
+            })?;
             let line = record.position().map_or(0, |p| p.line() as usize);
             rows.push((line, record.iter().map(str::to_owned).collect()));
         }
@@ -131,20 +135,35 @@ impl Columns {
     /// (a value that was not computed), an error for text or a non-finite
     /// number.
     pub fn number(&self, row: usize, k: usize) -> Result<Option<f64>, String> {
-        let (line, cells) = &self.rows[row];
-        let text = cells.get(k).map(String::as_str).unwrap_or("");
+        let text = self.rows[row].1.get(k).map(String::as_str).unwrap_or("");
         if text.is_empty() {
             return Ok(None);
         }
         match text.parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(Some(v)),
-            _ => Err(format!(
-                "{}: line {line}, column {} ('{}'): '{text}' is not a finite number",
-                self.file,
-                k + 1,
-                self.header[k]
-            )),
+            _ => Err(self.cell_error(row, k, "is not a finite number")),
         }
+    }
+
+    /// The cell in column `k` of record `row` as an `f64`, NaN and infinity
+    /// included (the entry points refuse those row by row, with a status);
+    /// an empty cell or text is an error.
+    pub fn value(&self, row: usize, k: usize) -> Result<f64, String> {
+        let text = self.rows[row].1.get(k).map(String::as_str).unwrap_or("");
+        text.parse::<f64>().map_err(|_| self.cell_error(row, k, "is not a number"))
+    }
+
+    /// The finite number in column `k` of record `row`; an empty cell, text
+    /// or a non-finite number is an error.
+    pub fn finite(&self, row: usize, k: usize) -> Result<f64, String> {
+        self.number(row, k)?.ok_or_else(|| self.cell_error(row, k, "is not a finite number"))
+    }
+
+    /// The error of the cell in column `k` of record `row`: `what` it is.
+    fn cell_error(&self, row: usize, k: usize, what: &str) -> String {
+        let (line, cells) = &self.rows[row];
+        let text = cells.get(k).map(String::as_str).unwrap_or("");
+        format!("{}: line {line}, column {} ('{}'): '{text}' {what}", self.file, k + 1, self.header[k])
     }
 
     /// The numbers in columns `ks` of record `row`; `None` if any is empty.

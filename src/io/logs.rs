@@ -4,7 +4,7 @@
 //! simulate` write and `delta torque` reads.
 
 use crate::cli::InputForm;
-use crate::io::columns::check_follows;
+use crate::io::columns::{check_follows, Columns};
 use crate::io::trajectory_csv;
 use crate::lab::simulation::Phase;
 use delta_runtime::MixedState;
@@ -32,42 +32,19 @@ pub struct TorqueLog {
 /// state (other columns are read past, and stderr says which were used): at
 /// least two rows, every cell a finite number, `t` strictly increasing.
 pub fn read_torques(path: &Path) -> Result<TorqueLog, String> {
+    let cols = Columns::read(path)?;
     let file = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| format!("{file}: cannot read: {e}"))?;
-    let header: Vec<String> =
-        reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
     let mut index = [0usize; 4];
     for (slot, name) in index.iter_mut().zip(TORQUE_COLUMNS) {
-        let found: Vec<usize> = header.iter().enumerate().filter(|(_, h)| *h == name).map(|(k, _)| k).collect();
-        *slot = match found[..] {
-            [k] => k,
-            [] => return Err(format!("{file}: line 1: missing column '{name}' (expected t,tau1,tau2,tau3)")),
-            _ => return Err(format!("{file}: line 1: column '{name}' appears {} times", found.len())),
-        };
+        *slot = cols.index(name, "expected t,tau1,tau2,tau3")?;
     }
-    let state: Option<Vec<usize>> =
-        STATE_COLUMNS.iter().map(|n| header.iter().position(|h| h == n)).collect::<Option<Vec<_>>>();
+    let state: Option<Vec<usize>> = STATE_COLUMNS.iter().map(|n| cols.index(n, "").ok()).collect();
     let mut first_state = None;
-    let (mut times, mut torques) = (Vec::new(), Vec::new());
-    for record in reader.records() {
-        let record = record.map_err(|e| format!("{file}: {e}"))?;
-        let line = record.position().map_or(0, |p| p.line());
-        let cell = |k: usize| -> Result<f64, String> {
-            let text = record.get(k).unwrap_or("");
-            match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(format!(
-                    "{file}: line {line}, column {} ('{}'): '{text}' is not a finite number",
-                    k + 1,
-                    header[k]
-                )),
-            }
-        };
+    let (mut times, mut torques) = (Vec::with_capacity(cols.len()), Vec::with_capacity(cols.len()));
+    for row in 0..cols.len() {
+        let cell = |k: usize| cols.finite(row, k);
         let t = cell(index[0])?;
-        check_follows(&file, line as usize, t, times.last().copied())?;
+        check_follows(&file, cols.line(row), t, times.last().copied())?;
         if let (Some(ks), true) = (&state, times.is_empty()) {
             let v = ks.iter().map(|&k| cell(k)).collect::<Result<Vec<f64>, String>>()?;
             first_state = Some(Phase { th: [v[0], v[1], v[2]], thd: [v[3], v[4], v[5]] });
@@ -80,7 +57,7 @@ pub fn read_torques(path: &Path) -> Result<TorqueLog, String> {
     }
     let mut used: Vec<usize> = index.to_vec();
     used.extend(state.iter().flatten());
-    crate::io::columns::say_used_of(&file, &header, &used);
+    cols.say_used(&used);
     Ok(TorqueLog { times, torques, first_state })
 }
 
@@ -113,7 +90,7 @@ pub(crate) fn write_states_with(
     w.write_record(&header).map_err(err)?;
     for (t, m, cells) in rows {
         let values = [m.x, m.xd, m.xdd, m.th, m.thd, m.thdd].concat();
-        let mut record: Vec<String> = std::iter::once(*t).chain(values).map(|v| v.to_string()).collect();
+        let mut record: Vec<String> = std::iter::once(*t).chain(values).map(crate::io::numbers::cell).collect();
         record.extend(cells.iter().cloned());
         w.write_record(&record).map_err(err)?;
     }

@@ -5,8 +5,42 @@
 //! time step only warns, since a slow or a fast log can be real.
 
 use delta_codegen::emit::checks::INPUT_BOUND;
+use delta_runtime::kinematics::{forward_kinematics, inverse_kinematics};
+use delta_runtime::Params;
 use std::f64::consts::TAU;
 use std::fmt::Display;
+
+/// Points per axis of the grid [`joint_range`] samples the workspace on.
+pub const GRID: usize = 28;
+
+/// How far (rad) beyond the sampled range an angle still passes: more than
+/// the grid's spacing moves an arm (a few centimetres of a 1.3 m reach), so
+/// that no reachable pose is refused, and far less than a degree-valued
+/// angle's error.
+pub const RANGE_MARGIN: f64 = 0.25;
+
+/// The joint angles (rad) the arms of `p` take over its workspace, widened
+/// by [`RANGE_MARGIN`]: every pose on the working branches (elbows out, the
+/// platform below the elbows) sampled on a grid over the box the arms can
+/// reach. `None` when no sampled point is reachable.
+pub fn joint_range(p: &Params) -> Option<(f64, f64)> {
+    let reach = p.r() + p.l1 + p.l2;
+    let at = |k: usize| reach * (2.0 * (k as f64 + 0.5) / GRID as f64 - 1.0);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (i, j, k) in (0..GRID).flat_map(|i| (0..GRID).flat_map(move |j| (0..GRID).map(move |k| (i, j, k)))) {
+        let x = [at(i), at(j), at(k)];
+        let Ok(th) = inverse_kinematics(p, x) else { continue };
+        // The platform below the elbows: forward kinematics gives x back.
+        let Ok(back) = forward_kinematics(p, th) else { continue };
+        if back.iter().zip(x).any(|(b, x)| (b - x).abs() > 1e-9 * reach) {
+            continue;
+        }
+        for a in th {
+            (lo, hi) = (lo.min(a), hi.max(a));
+        }
+    }
+    (lo <= hi).then_some((lo - RANGE_MARGIN, hi + RANGE_MARGIN))
+}
 
 /// The smallest and largest median sample step (s) that pass without a
 /// warning: 100 kHz and 1 Hz.
@@ -17,27 +51,35 @@ pub const STEP_RANGE: (f64, f64) = (1e-5, 1.0);
 pub struct Plausibility {
     /// Refuse (`true`), or only warn (`--no-plausibility`).
     pub strict: bool,
+    /// The robot's [`joint_range`].
+    pub range: Option<(f64, f64)>,
 }
 
 impl Plausibility {
-    /// From the command's `--no-plausibility` flag.
-    pub fn new(no_plausibility: bool) -> Self {
-        Plausibility { strict: !no_plausibility }
+    /// From the command's `--no-plausibility` flag, for the robot `p`.
+    pub fn new(no_plausibility: bool, p: &Params) -> Self {
+        Plausibility { strict: !no_plausibility, range: joint_range(p) }
     }
 
-    /// Joint angles (rad) within one turn either way: no delta arm turns
-    /// further, and degrees usually do. `what` names the file and line, or
-    /// the flag. Values beyond the input bound (1e9) and non-finite ones are
-    /// not angles in another unit: every entry point refuses them row by
-    /// row as invalid input.
+    /// Joint angles (rad) within one turn either way (no delta arm turns
+    /// further, and degrees usually do) and within the robot's
+    /// [`joint_range`]. `what` names the file and line, or the flag. Values
+    /// beyond the input bound (1e9) and non-finite ones are not angles in
+    /// another unit: every entry point refuses them row by row as invalid
+    /// input.
     pub fn angles(&self, what: &dyn Display, th: &[f64]) -> Result<(), String> {
-        let Some(i) = th.iter().position(|a| a.abs() > TAU && a.abs() <= INPUT_BOUND) else { return Ok(()) };
-        let message = format!(
-            "{what}: th{} = {} rad is beyond one turn (2 pi = 6.283): degrees? The angles are in radians \
-             (--no-plausibility accepts them)",
-            i + 1,
-            th[i]
-        );
+        let angle = |a: f64| a.is_finite() && a.abs() <= INPUT_BOUND;
+        let message = if let Some(i) = th.iter().position(|&a| angle(a) && a.abs() > TAU) {
+            format!("{what}: th{} = {} rad is beyond one turn (2 pi = 6.283)", i + 1, th[i])
+        } else if let Some(((lo, hi), i)) = self
+            .range
+            .and_then(|(lo, hi)| Some(((lo, hi), th.iter().position(|&a| angle(a) && !(lo..=hi).contains(&a))?)))
+        {
+            format!("{what}: th{} = {} rad is outside the range the arms reach ({lo:.2} to {hi:.2} rad)", i + 1, th[i])
+        } else {
+            return Ok(());
+        };
+        let message = format!("{message}: degrees? The angles are in radians (--no-plausibility accepts them)");
         if self.strict {
             Err(message)
         } else {
@@ -84,16 +126,62 @@ mod tests {
 
     #[test]
     fn degrees_are_refused_or_warned_and_radians_pass() {
-        let strict = Plausibility::new(false);
+        let strict = Plausibility::new(false, &Params::d3_1200());
         assert_eq!(strict.angles(&"run.csv: line 2", &[0.4, 0.5, -0.2]), Ok(()));
         assert_eq!(
             strict.angles(&"run.csv: line 2", &[0.4, 65.6, 25.6]).unwrap_err(),
             "run.csv: line 2: th2 = 65.6 rad is beyond one turn (2 pi = 6.283): degrees? The angles are in radians \
              (--no-plausibility accepts them)"
         );
-        assert_eq!(Plausibility::new(true).angles(&"run.csv: line 2", &[65.6, 0.0, 0.0]), Ok(()));
+        assert_eq!(Plausibility::new(true, &Params::d3_1200()).angles(&"run.csv: line 2", &[65.6, 0.0, 0.0]), Ok(()));
+        // Within a turn but where no arm of the D3-1200 goes (its arms reach
+        // nearly all round, up and inward): 5 degrees.
+        assert_eq!(
+            strict.angles(&"run.csv: line 2", &[0.4, 5.0, 0.3]).unwrap_err(),
+            "run.csv: line 2: th2 = 5 rad is outside the range the arms reach (-2.79 to 3.15 rad): degrees? The \
+             angles are in radians (--no-plausibility accepts them)"
+        );
         // Beyond the input bound, or not a number: the rows' own status says so.
         assert_eq!(strict.angles(&"run.csv: line 2", &[2e9, f64::INFINITY, f64::NAN]), Ok(()));
+    }
+
+    #[test]
+    fn the_range_holds_every_pose_a_finer_grid_finds() {
+        // The working branches at the centre and near the workspace's ends.
+        let p = Params::d3_1200();
+        let (lo, hi) = joint_range(&p).unwrap();
+        for x in [[0.0, 0.0, -0.9], [0.0, 0.0, -1.26], [0.0, 0.0, -0.51], [0.5, 0.3, -1.0], [-0.6, 0.0, -0.7]] {
+            if let Ok(th) = inverse_kinematics(&p, x) {
+                assert!(th.iter().all(|a| (lo..=hi).contains(a)), "{x:?}: {th:?} outside {lo}..{hi}");
+            }
+        }
+        // A grid half as coarse again, and the other robots, stay inside.
+        for p in delta_codegen::pipeline::OTHER_ROBOTS.iter().chain([&p]) {
+            let (lo, hi) = joint_range(p).unwrap();
+            let fine = fine_range(p, 2 * GRID);
+            assert!(fine.0 < fine.1, "the finer grid reaches poses");
+            assert!(fine.0 >= lo && fine.1 <= hi, "{fine:?} outside {lo}..{hi}");
+        }
+    }
+
+    /// The unwidened range on a grid of `n` points per axis.
+    fn fine_range(p: &Params, n: usize) -> (f64, f64) {
+        let reach = p.r() + p.l1 + p.l2;
+        let at = |k: usize| reach * (2.0 * (k as f64 + 0.37) / n as f64 - 1.0);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..n {
+                    let x = [at(i), at(j), at(k)];
+                    let Ok(th) = inverse_kinematics(p, x) else { continue };
+                    let Ok(back) = forward_kinematics(p, th) else { continue };
+                    if back.iter().zip(x).all(|(b, x)| (b - x).abs() <= 1e-9 * reach) {
+                        th.iter().for_each(|&a| (lo, hi) = (lo.min(a), hi.max(a)));
+                    }
+                }
+            }
+        }
+        (lo, hi)
     }
 
     #[test]

@@ -1,5 +1,7 @@
-//! Trajectory files: named columns in, torques and a status per row out.
+//! Trajectory files: named columns in (through the one reader,
+//! [`Columns`]), torques and a status per row out.
 
+use crate::io::columns::Columns;
 use clap::ValueEnum;
 use std::path::Path;
 
@@ -78,19 +80,15 @@ pub fn read(path: &Path, form: InputForm) -> Result<Vec<Row>, String> {
 /// error names the file and the line (and the column where there is one).
 /// Columns other than the form's, the force and the time are read past.
 pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Table, String> {
-    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(text);
-    let header: Vec<String> =
-        reader.headers().map_err(|e| format!("{file}: line 1: {e}"))?.iter().map(str::to_owned).collect();
+    let cols = Columns::parse(file, text)?;
+    let header = cols.header();
     let required = required_columns(form);
-    let find = |name: &str| header.iter().position(|h| h == name);
     let (mut used, mut past) = (Vec::new(), Vec::new());
-    for (k, h) in header.iter().enumerate() {
-        if header[..k].contains(h) {
-            return Err(format!("{file}: line 1, column {}: column '{h}' appears twice", k + 1));
-        }
+    for h in header {
         let known = required.contains(&h.as_str()) || FORCE.contains(&h.as_str()) || TIME.contains(&h.as_str());
         if known { &mut used } else { &mut past }.push(h.clone());
     }
+    let find = |name: &str| header.iter().position(|h| h == name);
     let mut index = Vec::with_capacity(required.len());
     for name in &required {
         index.push(find(name).ok_or_else(|| format!("{file}: line 1: missing column '{name}'"))?);
@@ -102,22 +100,9 @@ pub fn parse(file: &str, text: &[u8], form: InputForm) -> Result<Table, String> 
         3 => Some(force_index.iter().flatten().copied().collect::<Vec<_>>()),
         _ => return Err(format!("{file}: line 1: the force columns hx,hy,hz come all three or not at all")),
     };
-
-    let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| match e.position() {
-            Some(p) => format!("{file}: line {}: {e}", p.line()),
-            None => format!("{file}: after line {}: {e}", rows.len() + 1),
-        })?;
-        let line = record.position().map_or(0, |p| p.line());
-        let cell = |k: usize| -> Result<f64, String> {
-            let text = record.get(k).ok_or_else(|| {
-                format!("{file}: line {line}: the row has {} fields, the header {}", record.len(), header.len())
-            })?;
-            text.parse::<f64>().map_err(|_| {
-                format!("{file}: line {line}, column {} ('{}'): '{text}' is not a number", k + 1, header[k])
-            })
-        };
+    let mut rows = Vec::with_capacity(cols.len());
+    for row in 0..cols.len() {
+        let cell = |k: usize| cols.value(row, k);
         let values = index.iter().map(|&k| cell(k)).collect::<Result<Vec<_>, _>>()?;
         let force = match &force_index {
             Some(ix) => Some([cell(ix[0])?, cell(ix[1])?, cell(ix[2])?]),
@@ -170,7 +155,7 @@ pub fn write(path: &Path, outcomes: &[Outcome], carried: Option<&Carried>, prefi
     w.write_record(&header).map_err(err)?;
     for (k, o) in outcomes.iter().enumerate() {
         let tau = match o {
-            Ok(t) => t.map(|v| v.to_string()),
+            Ok(t) => t.map(crate::io::numbers::cell),
             Err(_) => [String::new(), String::new(), String::new()],
         };
         let mut cells: Vec<String> = carried.map(|c| c.1[k].clone()).unwrap_or_default();

@@ -67,17 +67,20 @@ pub struct Tracking {
 
 /// Runs the plant (with its parameters' joint friction) from the reference's first state, with
 /// `tau = tau_ff(reference) + kp (th_ref - th) + kd (thd_ref - thd)` at every
-/// integrator stage (`tau_ff = 0` without a feedforward model).
+/// integrator stage (`tau_ff = 0` without a feedforward model). `progress`
+/// hears the time of every stage.
 pub fn track(
     plant: &dyn Dynamics,
     feedforward: Option<&dyn Dynamics>,
     reference: &Reference,
     gains: Gains,
     substeps: usize,
+    progress: &dyn Fn(f64),
 ) -> Result<Tracking, String> {
     let first = reference.states.first().ok_or("the reference trajectory has no rows")?;
     let initial = Phase { th: first.th, thd: first.thd };
     let mut drive = |t: f64, y: &Phase| -> Result<[f64; 3], String> {
+        progress(t);
         let r = reference.at(t);
         let ff = match feedforward {
             Some(m) => m.tau_joint(&r).map_err(|e| format!("the feedforward at the reference: {e}"))?,

@@ -40,6 +40,29 @@ fn angles_in_degrees_are_refused_naming_the_unit() {
 }
 
 #[test]
+fn a_small_angle_in_degrees_is_refused_outside_the_reachable_range() {
+    // 5.0 and 3.3 are within a turn, but 5 rad is where no D3-1200 arm goes.
+    let input = scratch("cli_plausibility", "small-degrees.csv");
+    std::fs::write(&input, "th1,th2,th3,thd1,thd2,thd3,thdd1,thdd2,thdd3\n0.4,5.0,3.3,0,0,0,0,0,0\n").unwrap();
+    let out = scratch("cli_plausibility", "small-degrees-tau.csv");
+    let o = delta(
+        &["torque", "--model", "s", "--form", "joint", "--input", input.to_str().unwrap(), "--out"]
+            .iter()
+            .copied()
+            .chain([out.to_str().unwrap()])
+            .collect::<Vec<_>>(),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let want = format!(
+        "{}: line 2: th2 = 5 rad is outside the range the arms reach (-2.79 to 3.15 rad): degrees? The angles are \
+         in radians (--no-plausibility accepts them)",
+        input.display()
+    );
+    assert!(stderr(&o).contains(&want), "{}", stderr(&o));
+    assert!(!out.exists());
+}
+
+#[test]
 fn simulate_refuses_an_initial_state_in_degrees() {
     let input = scratch("cli_plausibility", "hold.csv");
     std::fs::write(&input, "t,tau1,tau2,tau3\n0,0,0,0\n0.001,0,0,0\n").unwrap();

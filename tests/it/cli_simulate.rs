@@ -151,7 +151,12 @@ fn bad_input_is_refused_and_nothing_is_written() {
     let cases: Vec<(&str, String, Vec<String>, &str)> = vec![
         ("non-increasing", good.replace("\n0.0015,", "\n0.0005,"), vec![], "times must increase strictly"),
         ("duplicate-t", good.replace("\n0.001,", "\n0.0005,"), vec![], "line 4: t = 0.0005 does not follow 0.0005"),
-        ("duplicate-column", good.replacen("t,tau1,tau2,tau3", "t,tau1,tau2,tau3,tau1", 1), vec![], "appears 2 times"),
+        (
+            "duplicate-column",
+            good.replacen("t,tau1,tau2,tau3", "t,tau1,tau2,tau3,tau1", 1),
+            vec![],
+            "column 'tau1' appears twice",
+        ),
         ("missing-column", good.replacen("t,tau1,tau2,tau3", "t,tau1,tau2,tau4", 1), vec![], "missing column 'tau3'"),
         (
             "nan",
@@ -161,7 +166,7 @@ fn bad_input_is_refused_and_nothing_is_written() {
         ),
         ("text", good.replacen(&format!("0.001,{tau}"), "0.001,abc", 1), vec![], "'abc' is not a finite number"),
         ("one-row", holding_torques(1), vec![], "at least two"),
-        ("empty", String::new(), vec![], "missing column 't'"),
+        ("empty", String::new(), vec![], "line 1: the file is empty (no header line)"),
         (
             "substeps",
             good.clone(),

@@ -204,10 +204,7 @@ fn compare_forward_with_rust(exe: &Path, rel: f64) -> f64 {
         macro_rules! forward {
             ($m:expr) => {
                 |th: &[f64; 3], thd: &[f64; 3], tau: &[f64; 3], h: Option<[f64; 3]>| {
-                    forward_row(match h {
-                        Some(h) => $m.forward_joint_with_force_and_cartesian(th, thd, tau, &h),
-                        None => $m.forward_joint_and_cartesian(th, thd, tau),
-                    })
+                    forward_row($m.forward_joint_ext_and_cartesian(th, thd, tau, h))
                 }
             };
         }

@@ -176,7 +176,7 @@ fn full_model_feedforward_tracks_better_than_the_simplified() {
     let gains = Gains { kp: [400.0; 3], kd: [20.0; 3] };
     let run = |ff: Option<Model>| {
         let model = ff.map(|m| generated(m, &p).unwrap());
-        let t = track(plant.as_ref(), model.as_deref(), &r, gains, 1).unwrap();
+        let t = track(plant.as_ref(), model.as_deref(), &r, gains, 1, &|_| ()).unwrap();
         assert!(t.run.stop.is_none());
         t.error.unwrap()
     };
@@ -215,7 +215,7 @@ fn plant_errors_and_friction_change_what_the_feedforward_leaves() {
         let plant = generated(Model::Full, &Params { m_p, ..p }.with_friction(fv, fc)).unwrap();
         let run = |ff: Model| {
             let model = generated(ff, &p).unwrap();
-            let t = track(plant.as_ref(), Some(model.as_ref()), &r, gains, 1).unwrap();
+            let t = track(plant.as_ref(), Some(model.as_ref()), &r, gains, 1, &|_| ()).unwrap();
             assert!(t.run.stop.is_none());
             t.error.unwrap()
         };
@@ -242,7 +242,7 @@ fn a_feedforward_that_knows_the_friction_compensates_it() {
     let plant = generated(Model::Full, &with).unwrap();
     let run = |ff: &Params| {
         let model = generated(Model::Full, ff).unwrap();
-        let t = track(plant.as_ref(), Some(model.as_ref()), &r, gains, 1).unwrap();
+        let t = track(plant.as_ref(), Some(model.as_ref()), &r, gains, 1, &|_| ()).unwrap();
         assert!(t.run.stop.is_none());
         t.error.unwrap()
     };

@@ -41,9 +41,24 @@ pub fn model_file(m: &ModelProgram, trig: Trig) -> Result<String, String> {
     let (fields, constructor) = constructor(m, &ty, &tolerances)?;
     let mut methods = Vec::new();
     for e in &m.entries {
-        methods.push(entry_method(e, false, trig)?);
-        if !e.signature.state_groups().is_empty() {
-            methods.push(entry_method(e, true, trig)?);
+        let sig = &e.signature;
+        let plain = (!sig.extra.is_empty())
+            .then(|| {
+                let same = |p: &&EntryProgram| {
+                    let q = &p.signature;
+                    q.kind == sig.kind && q.form == sig.form && q.extra.is_empty()
+                };
+                m.entries.iter().find(same).map(|p| &p.signature).ok_or(format!("{}: no plain {}", m.model, sig.name))
+            })
+            .transpose()?;
+        for with_state in [false, true] {
+            if with_state && sig.state_groups().is_empty() {
+                continue;
+            }
+            if let Some(plain) = plain {
+                methods.push(force_dispatch(e, plain, with_state));
+            }
+            methods.push(entry_method(e, with_state, trig)?);
         }
     }
     let trait_impl = inverse_dynamics_impl(m, &ty)?;
@@ -210,22 +225,151 @@ fn constructor(
     })
 }
 
-/// The Rust name of an entry point: `tau_<form>`, `tau_<form>_with_force`
-/// for the external force (the trait's `tau_<form>_ext` take an `Option`),
-/// and with the state `..._and_joint` or `..._and_cartesian`; likewise
-/// `forward_joint`, `forward_joint_with_force`, `..._and_cartesian`; and
-/// `mass_joint`, `energy_joint`.
+/// The public Rust name of an entry point, the same as its C name: the
+/// signature's (`tau_mixed`, `tau_mixed_ext`, `forward_joint_ext`,
+/// `mass_joint`), and with the state `..._and_joint` or `..._and_cartesian`.
+/// The `_ext` methods take the external force as an `Option`, as the
+/// `delta_runtime` traits do.
 pub fn method_name(sig: &Signature, with_state: bool) -> String {
-    let stem = match sig.kind {
-        Kind::Inverse => format!("tau_{}", sig.form.name()),
-        Kind::Forward => format!("forward_{}", sig.form.name()),
-        Kind::Mass | Kind::Energy | Kind::Regressor => return sig.name.clone(),
-    };
-    let base = if sig.extra.is_empty() { stem } else { format!("{stem}_with_force") };
     match (with_state, sig.form) {
-        (false, _) | (true, Form::Mixed) => base,
-        (true, Form::Cartesian) => format!("{base}_and_joint"),
-        (true, Form::Joint) => format!("{base}_and_cartesian"),
+        (false, _) | (true, Form::Mixed) => sig.name.clone(),
+        (true, Form::Cartesian) => format!("{}_and_joint", sig.name),
+        (true, Form::Joint) => format!("{}_and_cartesian", sig.name),
+    }
+}
+
+/// The name of the straight-line body of an entry point: its public name,
+/// but for the external force's, which is private (`tau_mixed_with_force`,
+/// `..._with_force_and_joint`) behind the public `_ext` that takes an
+/// `Option`.
+fn body_name(sig: &Signature, with_state: bool) -> String {
+    let public = method_name(sig, with_state);
+    if sig.extra.is_empty() {
+        public
+    } else {
+        public.replacen("_ext", "_with_force", 1)
+    }
+}
+
+/// The documentation of a public method: what it computes, its arguments
+/// and results with their units, its errors, and a call.
+fn method_doc(sig: &Signature, with_state: bool, other_doc: &str) -> Vec<String> {
+    let mut doc = vec![sig.doc.clone()];
+    if with_state {
+        doc[0] += &format!(" With the {other_doc} it implies.");
+    }
+    doc.push(String::new());
+    doc.push("# Arguments".into());
+    let given: Vec<String> = sig.given.iter().map(|g| format!("`{}`, {}", g.name, g.doc)).collect();
+    if sig.takes_state() {
+        doc.push(format!("- `s`: {}, {}.", form_words(sig.form), given.join("; ")));
+    } else {
+        doc.extend(given.iter().map(|g| format!("- {g}.")));
+    }
+    for g in &sig.extra {
+        doc.push(format!("- `{}`: {}, base frame; `None` for no force.", g.name, g.doc));
+    }
+    doc.push(String::new());
+    doc.push("# Returns".into());
+    let mut returns = format!("`{}`: {}", sig.results.name, sig.results.doc);
+    if with_state {
+        let other: Vec<&str> = sig.state_groups().iter().map(|g| g.name).collect();
+        returns += &format!(", and the {other_doc} (`{}`)", other.join("`, `"));
+    }
+    doc.push(returns + ".");
+    doc.push(String::new());
+    doc.push("# Errors".into());
+    let bound = crate::elaborate::checks::INPUT_BOUND;
+    doc.push(format!("- `Error::InvalidInput`: an input that is NaN, infinite or beyond {bound:e} in magnitude, or a result that is not finite."));
+    let mut seen = Vec::new();
+    for g in &sig.guards {
+        if g.status != Status::Invalid && !seen.contains(&g.status) {
+            seen.push(g.status);
+            doc.push(format!("- `Error::{}`: {}.", error_variant(g.status), g.status.describe()));
+        }
+    }
+    doc.push(String::new());
+    doc.push("# Example".into());
+    doc.push("```ignore".into());
+    doc.push(example_call(sig, with_state));
+    doc.push("```".into());
+    // rustdoc reads each line after its `///`: a space, as written by hand.
+    doc.into_iter().map(|d| if d.is_empty() { d } else { format!(" {d}") }).collect()
+}
+
+/// The state a form's entry points take, as a phrase.
+fn form_words(form: Form) -> &'static str {
+    match form {
+        Form::Mixed => "the mixed-form state",
+        Form::Joint => "the joint-space state",
+        Form::Cartesian => "the Cartesian state",
+    }
+}
+
+/// The `delta_runtime::Error` variant of a status.
+fn error_variant(status: Status) -> &'static str {
+    match status {
+        Status::Ok | Status::Invalid => "InvalidInput",
+        Status::Inconsistent => "Inconsistent",
+        Status::Unreachable => "Unreachable",
+        Status::Singular => "Singular",
+    }
+}
+
+/// One call of the method, for its documentation.
+fn example_call(sig: &Signature, with_state: bool) -> String {
+    let name = method_name(sig, with_state);
+    let mut args: Vec<String> =
+        if sig.takes_state() { vec!["&s".into()] } else { sig.given.iter().map(|g| format!("&{}", g.name)).collect() };
+    args.extend(sig.extra.iter().map(|_| "Some([0.0, 0.0, 10.0])".to_string()));
+    let result = if with_state { format!("({}, other)", sig.results.name) } else { sig.results.name.to_string() };
+    format!("let {result} = model.{name}({})?;", args.join(", "))
+}
+
+/// The public `_ext` method of an external-force entry point: the force's
+/// straight-line body for `Some`, the plain entry point's for `None`.
+fn force_dispatch(e: &EntryProgram, plain: &Signature, with_state: bool) -> TokenStream {
+    let sig = &e.signature;
+    let (other, other_doc) = other_state(sig.form);
+    let doc = method_doc(sig, with_state, other_doc);
+    let name = format_ident!("{}", method_name(sig, with_state));
+    let (body, plain) =
+        (format_ident!("{}", body_name(sig, with_state)), format_ident!("{}", method_name(plain, with_state)));
+    let own: Vec<_> = sig.groups().filter(|g| !sig.in_state(g.name) && !sig.extra.contains(g)).collect();
+    let state_param = sig.takes_state().then(|| {
+        let state = format_ident!("{}", sig.form.rust_type());
+        quote! { s: &#state<T>, }
+    });
+    let state_arg = sig.takes_state().then(|| quote! { s, });
+    let params = own.iter().map(|g| {
+        let a = format_ident!("{}", g.name);
+        quote! { #a: &[T; 3], }
+    });
+    let args: Vec<_> = own.iter().map(|g| format_ident!("{}", g.name)).collect();
+    let n = Literal::usize_unsuffixed(sig.outputs_of(OutputKind::Primary).count());
+    let ret = if with_state {
+        quote! { Result<([T; #n], #other<T>), Error> }
+    } else {
+        quote! { Result<[T; #n], Error> }
+    };
+    quote! {
+        #(#[doc = #doc])*
+        #[inline]
+        pub fn #name(&self, #state_param #(#params)* h_ext: Option<[T; 3]>) -> #ret {
+            match h_ext {
+                Some(h) => self.#body(#state_arg #(#args,)* &h),
+                None => self.#plain(#state_arg #(#args),*),
+            }
+        }
+    }
+}
+
+/// The other half of the state a form's entry points can return, and its
+/// phrase.
+fn other_state(form: Form) -> (proc_macro2::Ident, &'static str) {
+    match form {
+        Form::Cartesian => (format_ident!("JointState"), "joint state"),
+        _ => (format_ident!("CartesianState"), "Cartesian state"),
     }
 }
 
@@ -235,12 +379,21 @@ pub fn method_name(sig: &Signature, with_state: bool) -> String {
 /// guards).
 fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenStream, String> {
     let sig = &e.signature;
-    let name = format_ident!("{}", method_name(sig, with_state));
-    let (other, other_doc) = match sig.form {
-        Form::Cartesian => (format_ident!("JointState"), "joint state"),
-        _ => (format_ident!("CartesianState"), "Cartesian state"),
+    let name = format_ident!("{}", body_name(sig, with_state));
+    let (other, other_doc) = other_state(sig.form);
+    // The external force's body is private: its public face is the `_ext`
+    // method of [`force_dispatch`], documented there.
+    let public = sig.extra.is_empty();
+    let doc = if public {
+        method_doc(sig, with_state, other_doc)
+    } else {
+        vec![format!(" {} The body of `{}`.", sig.doc, method_name(sig, with_state))]
     };
-    let doc = if with_state { format!("{} With the {other_doc} it implies.", sig.doc) } else { sig.doc.clone() };
+    let vis = if public {
+        quote! { pub }
+    } else {
+        quote! {}
+    };
     // Inverse dynamics and the regressor take their state as one value, the other kinds each
     // group as an argument of its own.
     let own: Vec<_> = sig.groups().filter(|g| !sig.in_state(g.name)).collect();
@@ -264,7 +417,7 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
     };
     let (ret, finish) = results(e, with_state, &other, &names, trig)?;
     Ok(quote! {
-        #[doc = #doc]
+        #(#[doc = #doc])*
         // Inlined into the caller's loop: one call per control tick, and the
         // straight-line body then schedules with the caller's state loads.
         // Where the e-graph proved two terms equal, their difference can
@@ -277,7 +430,7 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
             clippy::neg_cmp_op_on_partial_ord,
             clippy::eq_op
         )]
-        pub fn #name(&self, #state_arg #(#args),*) -> #ret {
+        #vis fn #name(&self, #state_arg #(#args),*) -> #ret {
             #prologue
             #bind_k
             #(#body)*
@@ -492,31 +645,35 @@ fn rust_error(status: Status, arm: Option<u8>, v: &proc_macro2::Ident) -> Result
 }
 
 /// `delta_runtime::InverseDynamics` over the entry points: each form's
-/// method from the entries that take it, with and without the external force.
+/// methods call the type's own of the same name.
 fn inverse_dynamics_impl(m: &ModelProgram, ty: &proc_macro2::Ident) -> Result<TokenStream, String> {
     let mut methods = Vec::new();
     for form in Form::ALL {
-        let find = |with_force: bool| {
-            m.entries
+        for with_force in [false, true] {
+            let e = m
+                .entries
                 .iter()
                 .find(|e| {
                     let s = &e.signature;
                     s.kind == Kind::Inverse && s.form == form && s.extra.is_empty() != with_force
                 })
-                .map(|e| format_ident!("{}", method_name(&e.signature, false)))
-                .ok_or(format!("{}: no {} entry point (external force: {with_force})", m.model, form.name()))
-        };
-        let (plain, ext) = (find(false)?, find(true)?);
-        let name = format_ident!("tau_{}_ext", form.name());
-        let state = format_ident!("{}", form.rust_type());
-        methods.push(quote! {
-            fn #name(&self, s: &#state<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
-                match h_ext {
-                    Some(h) => #ty::#ext(self, s, &h),
-                    None => #ty::#plain(self, s),
+                .ok_or(format!("{}: no {} entry point (external force: {with_force})", m.model, form.name()))?;
+            let name = format_ident!("{}", method_name(&e.signature, false));
+            let state = format_ident!("{}", form.rust_type());
+            methods.push(if with_force {
+                quote! {
+                    fn #name(&self, s: &#state<T>, h_ext: Option<[T; 3]>) -> Result<[T; 3], Error> {
+                        #ty::#name(self, s, h_ext)
+                    }
                 }
-            }
-        });
+            } else {
+                quote! {
+                    fn #name(&self, s: &#state<T>) -> Result<[T; 3], Error> {
+                        #ty::#name(self, s)
+                    }
+                }
+            });
+        }
     }
     Ok(quote! {
         impl<T: Real> InverseDynamics<T> for #ty<T> {
@@ -569,10 +726,11 @@ fn forward_dynamics_impl(m: &ModelProgram, ty: &proc_macro2::Ident) -> Result<To
                 tau: &[T; 3],
                 h_ext: Option<[T; 3]>,
             ) -> Result<[T; 3], Error> {
-                match h_ext {
-                    Some(h) => #ty::#ext(self, th, thd, tau, &h),
-                    None => #ty::#plain(self, th, thd, tau),
-                }
+                #ty::#ext(self, th, thd, tau, h_ext)
+            }
+
+            fn forward_joint(&self, th: &[T; 3], thd: &[T; 3], tau: &[T; 3]) -> Result<[T; 3], Error> {
+                #ty::#plain(self, th, thd, tau)
             }
 
             fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {

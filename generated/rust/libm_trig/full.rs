@@ -164,7 +164,23 @@ impl<T: Real> Full<T> {
     pub fn params(&self) -> &Params {
         &self.params
     }
-    ///Torques for a mixed-form state (no external force).
+    /// Torques for a mixed-form state (no external force).
+    ///
+    /// # Arguments
+    /// - `s`: the mixed-form state, `x`, platform position (m); `xd`, platform velocity (m/s); `xdd`, platform acceleration (m/s^2); `th`, joint angles below the horizontal (rad); `thd`, joint rates (rad/s); `thdd`, joint accelerations (rad/s^2).
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Inconsistent`: a state whose positions and angles violate the constraints.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let tau = model.tau_mixed(&s)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -270,7 +286,36 @@ impl<T: Real> Full<T> {
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
-    ///Torques for a mixed-form state with an external force `h_ext` on the platform.
+    /// Torques for a mixed-form state with an external force `h_ext` on the platform.
+    ///
+    /// # Arguments
+    /// - `s`: the mixed-form state, `x`, platform position (m); `xd`, platform velocity (m/s); `xdd`, platform acceleration (m/s^2); `th`, joint angles below the horizontal (rad); `thd`, joint rates (rad/s); `thdd`, joint accelerations (rad/s^2).
+    /// - `h_ext`: external force on the platform (N), base frame; `None` for no force.
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Inconsistent`: a state whose positions and angles violate the constraints.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let tau = model.tau_mixed_ext(&s, Some([0.0, 0.0, 10.0]))?;
+    /// ```
+    #[inline]
+    pub fn tau_mixed_ext(
+        &self,
+        s: &MixedState<T>,
+        h_ext: Option<[T; 3]>,
+    ) -> Result<[T; 3], Error> {
+        match h_ext {
+            Some(h) => self.tau_mixed_with_force(s, &h),
+            None => self.tau_mixed(s),
+        }
+    }
+    /// Torques for a mixed-form state with an external force `h_ext` on the platform. The body of `tau_mixed_ext`.
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -278,7 +323,7 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord,
         clippy::eq_op
     )]
-    pub fn tau_mixed_with_force(
+    fn tau_mixed_with_force(
         &self,
         s: &MixedState<T>,
         h_ext: &[T; 3],
@@ -381,7 +426,23 @@ impl<T: Real> Full<T> {
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
-    ///Torques for a joint-space state (no external force).
+    /// Torques for a joint-space state (no external force).
+    ///
+    /// # Arguments
+    /// - `s`: the joint-space state, `th`, joint angles below the horizontal (rad); `thd`, joint rates (rad/s); `thdd`, joint accelerations (rad/s^2).
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let tau = model.tau_joint(&s)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -529,7 +590,23 @@ impl<T: Real> Full<T> {
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
-    ///Torques for a joint-space state (no external force). With the Cartesian state it implies.
+    /// Torques for a joint-space state (no external force). With the Cartesian state it implies.
+    ///
+    /// # Arguments
+    /// - `s`: the joint-space state, `th`, joint angles below the horizontal (rad); `thd`, joint rates (rad/s); `thdd`, joint accelerations (rad/s^2).
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward), and the Cartesian state (`x`, `xd`, `xdd`).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let (tau, other) = model.tau_joint_and_cartesian(&s)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -687,7 +764,36 @@ impl<T: Real> Full<T> {
             },
         ))
     }
-    ///Torques for a joint-space state with an external force `h_ext` on the platform.
+    /// Torques for a joint-space state with an external force `h_ext` on the platform.
+    ///
+    /// # Arguments
+    /// - `s`: the joint-space state, `th`, joint angles below the horizontal (rad); `thd`, joint rates (rad/s); `thdd`, joint accelerations (rad/s^2).
+    /// - `h_ext`: external force on the platform (N), base frame; `None` for no force.
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let tau = model.tau_joint_ext(&s, Some([0.0, 0.0, 10.0]))?;
+    /// ```
+    #[inline]
+    pub fn tau_joint_ext(
+        &self,
+        s: &JointState<T>,
+        h_ext: Option<[T; 3]>,
+    ) -> Result<[T; 3], Error> {
+        match h_ext {
+            Some(h) => self.tau_joint_with_force(s, &h),
+            None => self.tau_joint(s),
+        }
+    }
+    /// Torques for a joint-space state with an external force `h_ext` on the platform. The body of `tau_joint_ext`.
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -695,7 +801,7 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord,
         clippy::eq_op
     )]
-    pub fn tau_joint_with_force(
+    fn tau_joint_with_force(
         &self,
         s: &JointState<T>,
         h_ext: &[T; 3],
@@ -840,7 +946,36 @@ impl<T: Real> Full<T> {
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
-    ///Torques for a joint-space state with an external force `h_ext` on the platform. With the Cartesian state it implies.
+    /// Torques for a joint-space state with an external force `h_ext` on the platform. With the Cartesian state it implies.
+    ///
+    /// # Arguments
+    /// - `s`: the joint-space state, `th`, joint angles below the horizontal (rad); `thd`, joint rates (rad/s); `thdd`, joint accelerations (rad/s^2).
+    /// - `h_ext`: external force on the platform (N), base frame; `None` for no force.
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward), and the Cartesian state (`x`, `xd`, `xdd`).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let (tau, other) = model.tau_joint_ext_and_cartesian(&s, Some([0.0, 0.0, 10.0]))?;
+    /// ```
+    #[inline]
+    pub fn tau_joint_ext_and_cartesian(
+        &self,
+        s: &JointState<T>,
+        h_ext: Option<[T; 3]>,
+    ) -> Result<([T; 3], CartesianState<T>), Error> {
+        match h_ext {
+            Some(h) => self.tau_joint_with_force_and_cartesian(s, &h),
+            None => self.tau_joint_and_cartesian(s),
+        }
+    }
+    /// Torques for a joint-space state with an external force `h_ext` on the platform. The body of `tau_joint_ext_and_cartesian`.
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -848,7 +983,7 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord,
         clippy::eq_op
     )]
-    pub fn tau_joint_with_force_and_cartesian(
+    fn tau_joint_with_force_and_cartesian(
         &self,
         s: &JointState<T>,
         h_ext: &[T; 3],
@@ -1000,7 +1135,23 @@ impl<T: Real> Full<T> {
             },
         ))
     }
-    ///Torques for a Cartesian state (no external force).
+    /// Torques for a Cartesian state (no external force).
+    ///
+    /// # Arguments
+    /// - `s`: the Cartesian state, `x`, platform position (m); `xd`, platform velocity (m/s); `xdd`, platform acceleration (m/s^2).
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let tau = model.tau_cartesian(&s)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -1160,7 +1311,23 @@ impl<T: Real> Full<T> {
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
-    ///Torques for a Cartesian state (no external force). With the joint state it implies.
+    /// Torques for a Cartesian state (no external force). With the joint state it implies.
+    ///
+    /// # Arguments
+    /// - `s`: the Cartesian state, `x`, platform position (m); `xd`, platform velocity (m/s); `xdd`, platform acceleration (m/s^2).
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward), and the joint state (`th`, `thd`, `thdd`).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let (tau, other) = model.tau_cartesian_and_joint(&s)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -1330,7 +1497,36 @@ impl<T: Real> Full<T> {
             },
         ))
     }
-    ///Torques for a Cartesian state with an external force `h_ext` on the platform.
+    /// Torques for a Cartesian state with an external force `h_ext` on the platform.
+    ///
+    /// # Arguments
+    /// - `s`: the Cartesian state, `x`, platform position (m); `xd`, platform velocity (m/s); `xdd`, platform acceleration (m/s^2).
+    /// - `h_ext`: external force on the platform (N), base frame; `None` for no force.
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let tau = model.tau_cartesian_ext(&s, Some([0.0, 0.0, 10.0]))?;
+    /// ```
+    #[inline]
+    pub fn tau_cartesian_ext(
+        &self,
+        s: &CartesianState<T>,
+        h_ext: Option<[T; 3]>,
+    ) -> Result<[T; 3], Error> {
+        match h_ext {
+            Some(h) => self.tau_cartesian_with_force(s, &h),
+            None => self.tau_cartesian(s),
+        }
+    }
+    /// Torques for a Cartesian state with an external force `h_ext` on the platform. The body of `tau_cartesian_ext`.
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -1338,7 +1534,7 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord,
         clippy::eq_op
     )]
-    pub fn tau_cartesian_with_force(
+    fn tau_cartesian_with_force(
         &self,
         s: &CartesianState<T>,
         h_ext: &[T; 3],
@@ -1496,7 +1692,36 @@ impl<T: Real> Full<T> {
         }
         Ok([out_tau1, out_tau2, out_tau3])
     }
-    ///Torques for a Cartesian state with an external force `h_ext` on the platform. With the joint state it implies.
+    /// Torques for a Cartesian state with an external force `h_ext` on the platform. With the joint state it implies.
+    ///
+    /// # Arguments
+    /// - `s`: the Cartesian state, `x`, platform position (m); `xd`, platform velocity (m/s); `xdd`, platform acceleration (m/s^2).
+    /// - `h_ext`: external force on the platform (N), base frame; `None` for no force.
+    ///
+    /// # Returns
+    /// `tau`: motor torques (N m, positive = downward), and the joint state (`th`, `thd`, `thdd`).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let (tau, other) = model.tau_cartesian_ext_and_joint(&s, Some([0.0, 0.0, 10.0]))?;
+    /// ```
+    #[inline]
+    pub fn tau_cartesian_ext_and_joint(
+        &self,
+        s: &CartesianState<T>,
+        h_ext: Option<[T; 3]>,
+    ) -> Result<([T; 3], JointState<T>), Error> {
+        match h_ext {
+            Some(h) => self.tau_cartesian_with_force_and_joint(s, &h),
+            None => self.tau_cartesian_and_joint(s),
+        }
+    }
+    /// Torques for a Cartesian state with an external force `h_ext` on the platform. The body of `tau_cartesian_ext_and_joint`.
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -1504,7 +1729,7 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord,
         clippy::eq_op
     )]
-    pub fn tau_cartesian_with_force_and_joint(
+    fn tau_cartesian_with_force_and_joint(
         &self,
         s: &CartesianState<T>,
         h_ext: &[T; 3],
@@ -1669,7 +1894,25 @@ impl<T: Real> Full<T> {
             },
         ))
     }
-    ///Joint accelerations for joint angles, rates and motor torques (no external force).
+    /// Joint accelerations for joint angles, rates and motor torques (no external force).
+    ///
+    /// # Arguments
+    /// - `th`, joint angles below the horizontal (rad).
+    /// - `thd`, joint rates (rad/s).
+    /// - `tau`, motor torques (N m, positive = downward).
+    ///
+    /// # Returns
+    /// `thdd`: joint accelerations (rad/s^2).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let thdd = model.forward_joint(&th, &thd, &tau)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -1880,7 +2123,25 @@ impl<T: Real> Full<T> {
         }
         Ok([out_acc1, out_acc2, out_acc3])
     }
-    ///Joint accelerations for joint angles, rates and motor torques (no external force). With the Cartesian state it implies.
+    /// Joint accelerations for joint angles, rates and motor torques (no external force). With the Cartesian state it implies.
+    ///
+    /// # Arguments
+    /// - `th`, joint angles below the horizontal (rad).
+    /// - `thd`, joint rates (rad/s).
+    /// - `tau`, motor torques (N m, positive = downward).
+    ///
+    /// # Returns
+    /// `thdd`: joint accelerations (rad/s^2), and the Cartesian state (`x`, `xd`, `xdd`).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let (thdd, other) = model.forward_joint_and_cartesian(&th, &thd, &tau)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -2105,7 +2366,40 @@ impl<T: Real> Full<T> {
             },
         ))
     }
-    ///Joint accelerations for joint angles, rates and motor torques with an external force `h_ext` on the platform.
+    /// Joint accelerations for joint angles, rates and motor torques with an external force `h_ext` on the platform.
+    ///
+    /// # Arguments
+    /// - `th`, joint angles below the horizontal (rad).
+    /// - `thd`, joint rates (rad/s).
+    /// - `tau`, motor torques (N m, positive = downward).
+    /// - `h_ext`: external force on the platform (N), base frame; `None` for no force.
+    ///
+    /// # Returns
+    /// `thdd`: joint accelerations (rad/s^2).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let thdd = model.forward_joint_ext(&th, &thd, &tau, Some([0.0, 0.0, 10.0]))?;
+    /// ```
+    #[inline]
+    pub fn forward_joint_ext(
+        &self,
+        th: &[T; 3],
+        thd: &[T; 3],
+        tau: &[T; 3],
+        h_ext: Option<[T; 3]>,
+    ) -> Result<[T; 3], Error> {
+        match h_ext {
+            Some(h) => self.forward_joint_with_force(th, thd, tau, &h),
+            None => self.forward_joint(th, thd, tau),
+        }
+    }
+    /// Joint accelerations for joint angles, rates and motor torques with an external force `h_ext` on the platform. The body of `forward_joint_ext`.
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -2113,7 +2407,7 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord,
         clippy::eq_op
     )]
-    pub fn forward_joint_with_force(
+    fn forward_joint_with_force(
         &self,
         th: &[T; 3],
         thd: &[T; 3],
@@ -2319,7 +2613,40 @@ impl<T: Real> Full<T> {
         }
         Ok([out_acc1, out_acc2, out_acc3])
     }
-    ///Joint accelerations for joint angles, rates and motor torques with an external force `h_ext` on the platform. With the Cartesian state it implies.
+    /// Joint accelerations for joint angles, rates and motor torques with an external force `h_ext` on the platform. With the Cartesian state it implies.
+    ///
+    /// # Arguments
+    /// - `th`, joint angles below the horizontal (rad).
+    /// - `thd`, joint rates (rad/s).
+    /// - `tau`, motor torques (N m, positive = downward).
+    /// - `h_ext`: external force on the platform (N), base frame; `None` for no force.
+    ///
+    /// # Returns
+    /// `thdd`: joint accelerations (rad/s^2), and the Cartesian state (`x`, `xd`, `xdd`).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let (thdd, other) = model.forward_joint_ext_and_cartesian(&th, &thd, &tau, Some([0.0, 0.0, 10.0]))?;
+    /// ```
+    #[inline]
+    pub fn forward_joint_ext_and_cartesian(
+        &self,
+        th: &[T; 3],
+        thd: &[T; 3],
+        tau: &[T; 3],
+        h_ext: Option<[T; 3]>,
+    ) -> Result<([T; 3], CartesianState<T>), Error> {
+        match h_ext {
+            Some(h) => self.forward_joint_with_force_and_cartesian(th, thd, tau, &h),
+            None => self.forward_joint_and_cartesian(th, thd, tau),
+        }
+    }
+    /// Joint accelerations for joint angles, rates and motor torques with an external force `h_ext` on the platform. The body of `forward_joint_ext_and_cartesian`.
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -2327,7 +2654,7 @@ impl<T: Real> Full<T> {
         clippy::neg_cmp_op_on_partial_ord,
         clippy::eq_op
     )]
-    pub fn forward_joint_with_force_and_cartesian(
+    fn forward_joint_with_force_and_cartesian(
         &self,
         th: &[T; 3],
         thd: &[T; 3],
@@ -2547,7 +2874,23 @@ impl<T: Real> Full<T> {
             },
         ))
     }
-    ///The joint-space mass matrix `A = d tau / d thdd` at joint angles `th`.
+    /// The joint-space mass matrix `A = d tau / d thdd` at joint angles `th`.
+    ///
+    /// # Arguments
+    /// - `th`, joint angles below the horizontal (rad).
+    ///
+    /// # Returns
+    /// `mass`: joint-space mass matrix, row-major (kg m^2).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let mass = model.mass_joint(&th)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -2694,7 +3037,24 @@ impl<T: Real> Full<T> {
             out_a33,
         ])
     }
-    ///The kinetic and potential energy of the model at joint angles and rates.
+    /// The kinetic and potential energy of the model at joint angles and rates.
+    ///
+    /// # Arguments
+    /// - `th`, joint angles below the horizontal (rad).
+    /// - `thd`, joint rates (rad/s).
+    ///
+    /// # Returns
+    /// `energy`: kinetic and potential energy [T, V] (J).
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let energy = model.energy_joint(&th, &thd)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -2839,7 +3199,23 @@ impl<T: Real> Full<T> {
         }
         Ok([out_kinetic, out_potential])
     }
-    ///The regressor `Y` of the torques in the standard parameters for a joint-space state: `tau_i = sum_k Y[17 i + k] phi_k`, columns in the order of `delta_runtime::regressor::STANDARD` (m0, m_p, m1, m1 a1, m1 a1^2, I1, I3 kr^2, m2, m2 a2, m2 a2^2, I2, fv1..3, fc1..3).
+    /// The regressor `Y` of the torques in the standard parameters for a joint-space state: `tau_i = sum_k Y[17 i + k] phi_k`, columns in the order of `delta_runtime::regressor::STANDARD` (m0, m_p, m1, m1 a1, m1 a1^2, I1, I3 kr^2, m2, m2 a2, m2 a2^2, I2, fv1..3, fc1..3).
+    ///
+    /// # Arguments
+    /// - `s`: the joint-space state, `th`, joint angles below the horizontal (rad); `thd`, joint rates (rad/s); `thdd`, joint accelerations (rad/s^2).
+    ///
+    /// # Returns
+    /// `Y`: regressor, row-major 3 x 17, in the standard parameters' column order.
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Unreachable`: a pose outside the workspace.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let Y = model.regressor_joint(&s)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -3186,7 +3562,23 @@ impl<T: Real> Full<T> {
             out_y3_17,
         ])
     }
-    ///The regressor `Y` of the torques in the standard parameters for a mixed-form state: `tau_i = sum_k Y[17 i + k] phi_k`, columns in the order of `delta_runtime::regressor::STANDARD` (m0, m_p, m1, m1 a1, m1 a1^2, I1, I3 kr^2, m2, m2 a2, m2 a2^2, I2, fv1..3, fc1..3).
+    /// The regressor `Y` of the torques in the standard parameters for a mixed-form state: `tau_i = sum_k Y[17 i + k] phi_k`, columns in the order of `delta_runtime::regressor::STANDARD` (m0, m_p, m1, m1 a1, m1 a1^2, I1, I3 kr^2, m2, m2 a2, m2 a2^2, I2, fv1..3, fc1..3).
+    ///
+    /// # Arguments
+    /// - `s`: the mixed-form state, `x`, platform position (m); `xd`, platform velocity (m/s); `xdd`, platform acceleration (m/s^2); `th`, joint angles below the horizontal (rad); `thd`, joint rates (rad/s); `thdd`, joint accelerations (rad/s^2).
+    ///
+    /// # Returns
+    /// `Y`: regressor, row-major 3 x 17, in the standard parameters' column order.
+    ///
+    /// # Errors
+    /// - `Error::InvalidInput`: an input that is NaN, infinite or beyond 1e9 in magnitude, or a result that is not finite.
+    /// - `Error::Inconsistent`: a state whose positions and angles violate the constraints.
+    /// - `Error::Singular`: a singular configuration.
+    ///
+    /// # Example
+    /// ```ignore
+    /// let Y = model.regressor_mixed(&s)?;
+    /// ```
     #[inline(always)]
     #[allow(
         clippy::approx_constant,
@@ -3536,35 +3928,35 @@ impl<T: Real> Full<T> {
     }
 }
 impl<T: Real> InverseDynamics<T> for Full<T> {
+    fn tau_mixed(&self, s: &MixedState<T>) -> Result<[T; 3], Error> {
+        Full::tau_mixed(self, s)
+    }
     fn tau_mixed_ext(
         &self,
         s: &MixedState<T>,
         h_ext: Option<[T; 3]>,
     ) -> Result<[T; 3], Error> {
-        match h_ext {
-            Some(h) => Full::tau_mixed_with_force(self, s, &h),
-            None => Full::tau_mixed(self, s),
-        }
+        Full::tau_mixed_ext(self, s, h_ext)
+    }
+    fn tau_joint(&self, s: &JointState<T>) -> Result<[T; 3], Error> {
+        Full::tau_joint(self, s)
     }
     fn tau_joint_ext(
         &self,
         s: &JointState<T>,
         h_ext: Option<[T; 3]>,
     ) -> Result<[T; 3], Error> {
-        match h_ext {
-            Some(h) => Full::tau_joint_with_force(self, s, &h),
-            None => Full::tau_joint(self, s),
-        }
+        Full::tau_joint_ext(self, s, h_ext)
+    }
+    fn tau_cartesian(&self, s: &CartesianState<T>) -> Result<[T; 3], Error> {
+        Full::tau_cartesian(self, s)
     }
     fn tau_cartesian_ext(
         &self,
         s: &CartesianState<T>,
         h_ext: Option<[T; 3]>,
     ) -> Result<[T; 3], Error> {
-        match h_ext {
-            Some(h) => Full::tau_cartesian_with_force(self, s, &h),
-            None => Full::tau_cartesian(self, s),
-        }
+        Full::tau_cartesian_ext(self, s, h_ext)
     }
 }
 impl<T: Real> ForwardDynamics<T> for Full<T> {
@@ -3575,10 +3967,15 @@ impl<T: Real> ForwardDynamics<T> for Full<T> {
         tau: &[T; 3],
         h_ext: Option<[T; 3]>,
     ) -> Result<[T; 3], Error> {
-        match h_ext {
-            Some(h) => Full::forward_joint_with_force(self, th, thd, tau, &h),
-            None => Full::forward_joint(self, th, thd, tau),
-        }
+        Full::forward_joint_ext(self, th, thd, tau, h_ext)
+    }
+    fn forward_joint(
+        &self,
+        th: &[T; 3],
+        thd: &[T; 3],
+        tau: &[T; 3],
+    ) -> Result<[T; 3], Error> {
+        Full::forward_joint(self, th, thd, tau)
     }
     fn mass_joint(&self, th: &[T; 3]) -> Result<[T; 9], Error> {
         Full::mass_joint(self, th)
