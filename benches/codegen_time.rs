@@ -5,7 +5,7 @@
 //! `cargo bench --bench codegen_time`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::pipeline;
 use std::hint::black_box;
 

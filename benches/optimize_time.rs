@@ -4,7 +4,7 @@
 //! `cargo bench --bench optimize_time`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::optimize::Options;
 use delta_codegen::pipeline::derive;
 use std::hint::black_box;

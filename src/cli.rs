@@ -84,8 +84,8 @@ impl ModelArg {
     }
 
     /// The generator's model.
-    pub fn model(self) -> delta_codegen::models::Model {
-        use delta_codegen::models::Model;
+    pub fn model(self) -> delta_codegen::Model {
+        use delta_codegen::Model;
         match self {
             ModelArg::S => Model::Simplified,
             ModelArg::F => Model::Full,

@@ -6,7 +6,7 @@ use crate::elaborate::selftest::SelfTest;
 use crate::emit::c::CBackend;
 use crate::emit::rust::RustBackend;
 use crate::emit::{Backend, File, Float, ModelProgram, Trig};
-use crate::models::Model;
+use crate::derive::Model;
 use crate::optimize::Options;
 use crate::pipeline::{self, PipelineError};
 use crate::signature::{check_params, PARAMS};
@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 /// math library's instead), the optimiser's default rules.
 ///
 /// ```
-/// use delta_codegen::{emit::Float, models::Model, Builder};
+/// use delta_codegen::{emit::Float, Builder, Model};
 /// let dir = std::env::temp_dir().join("delta-codegen-doc");
 /// let written = Builder::new(Model::Simplified).float(Float::F32).emit_c(&dir)?;
 /// let names: Vec<_> = written.iter().map(|w| w.path.file_name().unwrap().to_owned()).collect();
@@ -132,7 +132,7 @@ impl Builder {
     /// `cargo:rerun-if-changed=<path>`.
     ///
     /// ```no_run
-    /// use delta_codegen::{models::Model, Builder};
+    /// use delta_codegen::{Builder, Model};
     /// let out = std::env::var("OUT_DIR").unwrap();
     /// Builder::new(Model::Full).params_file("robots/d3-1200.toml")?.fold_params(true).emit_rust(&out)?;
     /// println!("cargo:rerun-if-changed=robots/d3-1200.toml");

@@ -2,7 +2,7 @@
 //!
 //! The generator: a Lagrangian written as physics in a small DSL over a
 //! hash-consed expression DAG, differentiated symbolically, turned into
-//! constrained inverse dynamics for the models of docs/model.md ([`models`]),
+//! constrained inverse dynamics for the models of docs/model.md ([`derive`]),
 //! optimised with an e-graph ([`optimize`]) and written as straight-line
 //! Rust or C ([`emit`]).
 //!
@@ -16,7 +16,7 @@
 //! From a build script, in the manner of prost-build:
 //!
 //! ```no_run
-//! use delta_codegen::{Builder, models::Model};
+//! use delta_codegen::{Builder, Model};
 //! let out = std::env::var("OUT_DIR").unwrap();
 //! Builder::new(Model::Full).emit_rust(&out)?;
 //! # Ok::<(), delta_codegen::BuildError>(())
@@ -27,17 +27,21 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod builder;
+pub mod derive;
 pub mod elaborate;
 pub mod emit;
 pub(crate) mod graph;
-pub(crate) mod mechanics;
-pub mod models;
 pub mod optimize;
 pub mod params_file;
 pub mod pipeline;
 pub mod signature;
 
 pub use builder::{BuildError, Builder, Written};
+pub use derive::Model;
+/// The derivation stage's former name, kept for build scripts written
+/// against it.
+#[doc(hidden)]
+pub use derive as models;
 /// The operator table and the operation counts, public parts of the graph stage.
 pub use graph::{op, ops};
 pub use pipeline::PipelineError;

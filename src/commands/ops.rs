@@ -4,7 +4,7 @@
 
 use crate::cli::{EntryArg, OpsArgs};
 use delta_codegen::emit::checks::CheckCounts;
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::op::Op;
 use delta_codegen::ops::OpCounts;
 use delta_codegen::optimize::{cost::CostModel, Options};

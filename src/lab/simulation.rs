@@ -6,7 +6,7 @@
 //! platform pose on the lower branch), so the integration has no constraint
 //! to drift from; the platform follows from forward kinematics.
 
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_runtime::{Error, ForwardDynamics, InverseDynamics};
 
 /// A generated model: what the simulator integrates, a controller inverts

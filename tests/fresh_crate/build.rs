@@ -1,4 +1,4 @@
-use delta_codegen::{models::Model, Builder};
+use delta_codegen::{Builder, Model};
 
 fn main() {
     let out = std::env::var("OUT_DIR").unwrap();

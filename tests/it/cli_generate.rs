@@ -121,7 +121,7 @@ fn structured_text_is_written_for_every_model() {
 
 #[test]
 fn builder_reads_the_parameter_files_the_cli_reads() {
-    use delta_codegen::{models::Model, BuildError, Builder};
+    use delta_codegen::{BuildError, Builder, Model};
     let dir = tmp("params_file");
     std::fs::create_dir_all(&dir).unwrap();
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));

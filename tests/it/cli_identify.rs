@@ -110,7 +110,7 @@ fn identify(log: &Path, out: &Path) -> Value {
 fn true_base() -> Vec<f64> {
     let nominal = delta_codegen::params_file::load(Some(Path::new(NOMINAL))).unwrap();
     let truth = delta_codegen::params_file::parse("truth.toml", TRUTH).unwrap();
-    let model = delta_dynamics::lab::simulation::generated(delta_codegen::models::Model::Full, &nominal).unwrap();
+    let model = delta_dynamics::lab::simulation::generated(delta_codegen::Model::Full, &nominal).unwrap();
     let base = BaseParams::derive(model.as_ref(), &nominal, &free_columns(FrictionArg::Both)).unwrap();
     base.values(&standard_values(&truth))
 }

@@ -772,7 +772,7 @@ fn run_filter(builder: Builder, name: &str, program: &str, input: &[f64]) -> Vec
 fn emitted_c_sine_and_cosine_are_the_rust_kernel_bit_for_bit() {
     use delta_runtime::trig::{cells, sin_cos, F32, F64};
     for float in [Float::F64, Float::F32] {
-        let builder = Builder::new(delta_codegen::models::Model::Simplified).float(float).trig(Trig::Poly);
+        let builder = Builder::new(delta_codegen::Model::Simplified).float(float).trig(Trig::Poly);
         let limit = if float == Float::F64 { F64.limit } else { F32.limit };
         let angles = kernel_angles(limit);
         let rows = run_filter(builder, &format!("sincos-{float:?}"), "sincos", &angles);
@@ -801,7 +801,7 @@ fn emitted_c_sign_is_the_rust_sign_at_zero_nan_and_the_infinities() {
         .chain([f64::INFINITY, f64::NEG_INFINITY, f64::NAN])
         .collect::<Vec<f64>>();
     for float in [Float::F64, Float::F32] {
-        let builder = Builder::new(delta_codegen::models::Model::Simplified).float(float);
+        let builder = Builder::new(delta_codegen::Model::Simplified).float(float);
         let rows = run_filter(builder, &format!("sign-{float:?}"), "sign", &values);
         for (&v, row) in values.iter().zip(&rows) {
             let want = match float {

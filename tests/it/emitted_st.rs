@@ -9,7 +9,7 @@ use crate::common;
 
 use crate::common::param_sets;
 use crate::common::st::{Program, Value};
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::Builder;
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};

@@ -136,7 +136,7 @@ fn float_build_stays_within_its_stated_bound() {
         assert!(w_in.iter().all(|&e| e <= 5e-5), "{name} inside: {w_in:?}");
         assert_eq!((r_in, o_in), ([0; 4], 0), "{name}: the builds agree on every status inside");
         // M_fp's rotational terms, in their rational form on the manifold
-        // (codegen models::paper), carry `1/(l2^2 - Y_i^2)`: near the boundary
+        // (codegen derive::paper), carry `1/(l2^2 - Y_i^2)`: near the boundary
         // its float build errs up to 7.6e-2 (forward) and 2.4e-2 (joint),
         // where the `asin`/`atan2` form erred 1.1e-2 and 1.5e-3. The forward
         // figure is one state at |Y_2| = 0.998 l2 (3.4 degrees from the

@@ -2,7 +2,7 @@
 //! a hash-consed DAG and as trees. Printed for the record (`--nocapture`),
 //! and checked for what hash-consing must achieve.
 
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::op::Op;
 use delta_codegen::pipeline;
 
@@ -25,7 +25,7 @@ fn graph_sizes_of_each_model() {
         // Each model needs exactly the three sines and cosines of the joint angles.
         assert_eq!((dag[Op::Sin], dag[Op::Cos]), (3, 3), "{model}");
         // M_fp's passive angles enter through their rates only, written in
-        // their rational form on the manifold (codegen models::paper): no
+        // their rational form on the manifold (codegen derive::paper): no
         // inverse trigonometric function and no square root is left.
         assert_eq!(dag[Op::Asin] + dag[Op::Acos] + dag[Op::Atan2], 0, "{model}");
         assert_eq!(dag[Op::Sqrt], 0, "{model}");

@@ -7,7 +7,7 @@ use crate::common;
 use crate::common::interpreted::{Interpreted, Stage};
 use crate::common::oracle::{self, Model as OracleModel};
 use crate::common::{assert_close, param_sets};
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{Error, Full, InverseDynamics, Simplified};
 

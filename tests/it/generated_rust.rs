@@ -4,7 +4,7 @@
 
 use crate::common::interpreted::Interpreted;
 use crate::common::{assert_close, param_sets};
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::op::Op;
 use delta_codegen::Builder;
 use delta_generated::{Full, PaperForm, Simplified};

@@ -8,7 +8,7 @@
 
 use crate::common::golden::check_all;
 use delta_codegen::emit::{File, Float, Trig};
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::signature::Form;
 use delta_codegen::Builder;
 use delta_runtime::Params;

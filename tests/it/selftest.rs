@@ -13,7 +13,7 @@ use delta_codegen::builder::write_all;
 use delta_codegen::emit::c::CBackend;
 use delta_codegen::emit::st::StBackend;
 use delta_codegen::emit::{Backend, File, Float, ModelProgram, Trig};
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::Builder;
 use delta_runtime::Params;
 use std::path::{Path, PathBuf};

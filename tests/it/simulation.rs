@@ -3,7 +3,7 @@
 //! torques, and the tracking experiment is reproducible and shows M_f
 //! feedforward tracking better than M_s on an M_f plant.
 
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_dynamics::lab::simulation::{generated, interpolate, simulate, Interpolation, Phase};
 use delta_dynamics::lab::tracking::{track, Gains, Reference};
 use delta_runtime::{ForwardDynamics, JointState, Params};

@@ -4,7 +4,7 @@
 
 use super::{Block, Expr, Program};
 use crate::graph::ops::OpCounts;
-use crate::models::Model;
+use crate::derive::Model;
 use crate::signature::{Factor, Signature, Status};
 
 /// One entry point, ready to be written.

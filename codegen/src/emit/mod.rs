@@ -16,7 +16,7 @@ pub use crate::elaborate::program::{EntryProgram, Float, ModelProgram};
 use crate::elaborate::Expr;
 pub use crate::elaborate::{checks, selftest};
 use crate::graph::op::{Notation, Op};
-use crate::models::Model;
+use crate::derive::Model;
 use crate::signature::Signature;
 
 /// How a backend with infix operators and fully parenthesised expressions

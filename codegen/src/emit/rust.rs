@@ -881,7 +881,7 @@ fn expr(e: &Expr, names: &Names) -> Result<TokenStream, String> {
 #[cfg(test)]
 mod tests {
     use crate::emit::Trig;
-    use crate::models::Model;
+    use crate::derive::Model;
     use crate::Builder;
 
     #[test]

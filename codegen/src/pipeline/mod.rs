@@ -11,7 +11,7 @@
 //! numbers, so that the tests can hold every stage to an independent oracle.
 //!
 //! ```
-//! use delta_codegen::{models::Model, optimize::Options, pipeline};
+//! use delta_codegen::{optimize::Options, pipeline, Model};
 //! let derived = pipeline::derive(Model::Simplified)?;
 //! let optimized = derived.optimize(&Options::default())?;
 //! let stages = pipeline::stage_counts(&derived, &optimized, "tau_mixed")?;
@@ -34,7 +34,7 @@ use crate::elaborate::{elaborate, Expr};
 use crate::emit::{EntryProgram, ModelProgram};
 use crate::graph::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::graph::{Graph, Id};
-use crate::models::{build, signatures, Model, ModelGraph};
+use crate::derive::{build, signatures, Model, ModelGraph};
 use crate::optimize::{optimize, OptimizeError, Options, Report};
 use crate::signature::{param_index, Factor, Form, Kind, OutputKind, Signature, Test, PARAMS};
 use std::fmt;

@@ -6,8 +6,8 @@
 //! angles, random platform velocity and acceleration, and the constraint
 //! maps for the joint rates and accelerations.
 
-use crate::models::arms::ARM_AXES;
-use crate::models::{ModelGraph, PARAMS};
+use crate::derive::arms::ARM_AXES;
+use crate::derive::{ModelGraph, PARAMS};
 use crate::optimize::Case;
 use crate::signature::GROUPS;
 use delta_runtime::params::Param;

@@ -3,7 +3,7 @@
 
 use crate::graph::op::Op;
 use crate::graph::Graph;
-use crate::models::Model;
+use crate::derive::Model;
 use crate::optimize::analysis::{exact_add, exact_div, exact_mul};
 use crate::optimize::validate::{validate, Case};
 use crate::optimize::{convert, cost::CostModel, extract, optimize, split_counts, Options};
@@ -170,7 +170,7 @@ fn optimised_models_meet_their_operation_targets() {
         assert_eq!((per_eval[Op::Sin], per_eval[Op::Cos], per_eval[Op::Div]), (3, 3, 1), "{model}: {per_eval}");
     }
     // Issue 11: M_fp at most 500, with its rotational terms in their rational
-    // form on the manifold (models::paper): one reciprocal per arm besides
+    // form on the manifold (derive::paper): one reciprocal per arm besides
     // the determinant's, and no inverse trigonometric function left.
     let o = pipeline::optimized(Model::PaperForm, &Options::default()).unwrap();
     let per_eval = o.counts("tau_mixed").unwrap().0.per_eval;
@@ -209,7 +209,7 @@ fn builder_errors_name_the_problem() {
     assert!(matches!(Builder::all().models(&[]).programs(), Err(BuildError::NoModels)));
     let err = Builder::new(Model::Simplified).fold_params(true).programs().err().map(|e| e.to_string());
     assert_eq!(err.as_deref(), Some("invalid parameters: folding needs parameter values"));
-    let mut values: Vec<(String, f64)> = crate::models::PARAMS
+    let mut values: Vec<(String, f64)> = crate::derive::PARAMS
         .iter()
         .zip(crate::pipeline::validation::D3_1200)
         .map(|(k, v)| (k.to_string(), v))

@@ -6,7 +6,7 @@
 // `!(a <= tol)` is deliberate: a NaN fails the check instead of passing it.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use delta_codegen::models::Model;
+use delta_codegen::Model;
 use delta_codegen::optimize::Options;
 use delta_codegen::pipeline::{self, Derived, Optimized, PipelineError};
 use delta_runtime::geometry::{consistency_tol, singular_tol};

@@ -5,7 +5,7 @@
 use super::Normalizer;
 use crate::graph::diff::{gradient, time_derivative};
 use crate::graph::{Graph, Id};
-use crate::models::Model;
+use crate::derive::Model;
 use crate::optimize::{split_counts, Options};
 use crate::pipeline;
 

@@ -98,7 +98,7 @@ pub fn factorize(g: &mut Graph, a: [[Id; 3]; 3]) -> Factorized {
 }
 
 /// What a matrix's geometry gives in a cheaper or shorter form than the
-/// cofactor expansion (forward kinematics has it: see `models::kinematics`).
+/// cofactor expansion (forward kinematics has it: see `derive::kinematics`).
 pub struct Known {
     /// The cofactors `C[r][c]`, as [`factorize`] would expand them.
     pub cof: [[Id; 3]; 3],

@@ -102,7 +102,7 @@ mod tests {
     use super::*;
     use crate::graph::dsl::{Ctx, Vec3};
     use crate::graph::Id;
-    use crate::models::PARAMS;
+    use crate::derive::PARAMS;
     use crate::pipeline::validation::{robots, state, Rng};
     use crate::signature::{self as sig, Group};
 

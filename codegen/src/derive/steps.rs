@@ -17,7 +17,7 @@ use super::{arms, full, kinematics, paper, simplified, Model, ModelGraph, Symbol
 use crate::graph::diff::time_derivative;
 use crate::graph::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
-use crate::mechanics::{
+use super::mechanics::{
     cofactors, equations, factorize, factorize_known, phi_x, torques, torques_scaled, Coordinates, Equations,
     Factorized, Known,
 };
@@ -150,7 +150,7 @@ fn lagrangian_equations<'c>(
 ) -> (Equations, Vec<[Id; 6]>, [Id; 2]) {
     let sym = &st.sym;
     // The Lagrangian in parts whose Euler-Lagrange terms are simplified one
-    // by one (M_fp: see models::paper); E is their sum.
+    // by one (M_fp: see derive::paper); E is their sum.
     let (t, v, parts) = match model {
         Model::Simplified => whole(simplified::energies(sym)),
         Model::Full => whole(full::energies(sym)),
@@ -333,7 +333,7 @@ fn joint_form(
     }
     let pe = Equations { e: eq.e, phi };
     // Forward kinematics has the cofactors, the determinant of the
-    // rods and its reciprocals in a shorter form (models::kinematics);
+    // rods and its reciprocals in a shorter form (derive::kinematics);
     // the cofactors are held here to the expansion of the rods, the
     // determinant in the tests.
     let cof = fk.cofactors.map(|c| c.to_array().map(Expr::id));
@@ -378,7 +378,7 @@ fn joint_form(
     })
 }
 
-/// M_fp's kinetic term divides by each arm's `D_i` (models::paper): where
+/// M_fp's kinetic term divides by each arm's `D_i` (derive::paper): where
 /// one vanishes the pose is singular for this model, checked on the rods of
 /// the form. The other models' signature is the one given.
 fn paper_singular_checks(
@@ -514,7 +514,7 @@ fn forward(
     let at_rest: HashMap<Id, Id> = thdd.iter().map(|a| (a.id(), zero)).collect();
     let b = ctx.with_graph(|g| g.substitute(&tau, &at_rest));
     let rhs: [Id; 3] = std::array::from_fn(|i| (ctx.input(sig::TAU.slots[i]) - ctx.expr(b[i])).id());
-    let (pivots, acc) = ctx.with_graph(|g| crate::mechanics::solve_symmetric(g, m, rhs));
+    let (pivots, acc) = ctx.with_graph(|g| super::mechanics::solve_symmetric(g, m, rhs));
     let solved: HashMap<Id, Id> = thdd.iter().zip(acc).map(|(a, v)| (a.id(), v)).collect();
     for entry in named.iter_mut().filter(|(n, _)| sig::XDD.slots.contains(&n.as_str())) {
         entry.1 = ctx.with_graph(|g| g.substitute(&[entry.1], &solved))[0];

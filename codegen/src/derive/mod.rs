@@ -1,18 +1,22 @@
-//! The three models of docs/model.md, each a Lagrangian written as physics in the
-//! DSL (positions, velocities as time derivatives of positions, energies),
-//! and the constrained inverse dynamics derived from it.
+//! Derivation, the first stage: the three models of docs/model.md, each a
+//! Lagrangian written as physics in the DSL (positions, velocities as time
+//! derivatives of positions, energies; `simplified`, `full`, `paper`, with
+//! the arms' geometry in `arms` and the kinematics in `kinematics`), the
+//! constrained Euler-Lagrange machinery (`mechanics`), and each entry
+//! point's graph derived from them, one function per step (`steps`).
 //!
 //! Parameters stay graph parameters (not folded constants), so one graph
 //! serves every robot.
 
 pub(crate) mod arms;
-mod derive;
+pub(crate) mod mechanics;
+mod steps;
 mod full;
 mod kinematics;
 mod paper;
 mod simplified;
 
-pub(crate) use derive::build;
+pub(crate) use steps::build;
 
 use crate::graph::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
@@ -175,7 +179,7 @@ mod tests {
     #[test]
     fn forward_kinematics_gives_the_determinant_of_the_cofactor_expansion() {
         // The joint form takes det Phi_x from forward kinematics
-        // (-sgn(n_z) sqrt(Delta), see models::kinematics); the mixed form
+        // (-sgn(n_z) sqrt(Delta), see derive::kinematics); the mixed form
         // expands the cofactors of the rods it computes from x and th. At the
         // pose forward kinematics finds, the two must agree. The reciprocal is held by the joint
         // torques' agreement with the hand-derived runtime (tests/).
