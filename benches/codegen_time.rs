@@ -5,8 +5,8 @@
 //! `cargo bench --bench codegen_time`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use delta_codegen::Model;
 use delta_codegen::pipeline;
+use delta_codegen::Model;
 use std::hint::black_box;
 
 fn derive(c: &mut Criterion) {

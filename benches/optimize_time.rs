@@ -4,9 +4,9 @@
 //! `cargo bench --bench optimize_time`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use delta_codegen::Model;
 use delta_codegen::optimize::Options;
 use delta_codegen::pipeline::derive;
+use delta_codegen::Model;
 use std::hint::black_box;
 
 fn optimise(c: &mut Criterion) {

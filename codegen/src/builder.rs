@@ -2,11 +2,11 @@
 //! small builder with defaults that work, one call that writes the files,
 //! and errors as values naming what is wrong.
 
+use crate::derive::Model;
 use crate::elaborate::selftest::SelfTest;
 use crate::emit::c::CBackend;
 use crate::emit::rust::RustBackend;
 use crate::emit::{Backend, File, Float, ModelProgram, Trig};
-use crate::derive::Model;
 use crate::optimize::Options;
 use crate::pipeline::{self, PipelineError};
 use crate::signature::{check_params, PARAMS};

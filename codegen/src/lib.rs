@@ -37,11 +37,11 @@ pub mod pipeline;
 pub mod signature;
 
 pub use builder::{BuildError, Builder, Written};
-pub use derive::Model;
 /// The derivation stage's former name, kept for build scripts written
 /// against it.
 #[doc(hidden)]
 pub use derive as models;
+pub use derive::Model;
 /// The operator table and the operation counts, public parts of the graph stage.
 pub use graph::{op, ops};
 pub use pipeline::PipelineError;

@@ -254,11 +254,111 @@ pub enum OutputKind {
     State,
 }
 
-/// One named output of an entry point.
+/// The name of an output of an entry point: a result, a checked value, a
+/// tolerance's scale or a value of the state returned on request. Typed, so
+/// that a guard, a tolerance or a derivation can only name an output that
+/// exists; `Display` spells it as the reports, the validation messages and
+/// the emitted code's locals do (`tau1`, `F2`, `det_phi_x`, `A13`, `Y2_17`,
+/// `thd3`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum OutputId {
+    /// `tau1..3`: a motor torque.
+    Tau(u8),
+    /// `acc1..3`: a joint acceleration of forward dynamics.
+    Acc(u8),
+    /// `A11..A33`: an entry of the joint-space mass matrix (row, column).
+    Mass(u8, u8),
+    /// `kinetic`: the kinetic energy.
+    Kinetic,
+    /// `potential`: the potential energy.
+    Potential,
+    /// `Y1_1..Y3_17`: a regressor entry (torque, standard parameter).
+    Regressor(u8, u8),
+    /// `F1..3`: a constraint residual of the mixed form.
+    Residual(u8),
+    /// `disc1..3`: an arm's inverse-kinematics discriminant.
+    Disc(u8),
+    /// `pivot1..3`: an arm's joint pivot `l1 (d_i . w_i)`.
+    Pivot(u8),
+    /// `fk_disc`: the forward-kinematics discriminant.
+    FkDisc,
+    /// `gram_z`: the forward-kinematics denominator `|n|^2 n_z^2`.
+    GramZ,
+    /// `det_phi_x`: the determinant of `Phi_x`.
+    DetPhiX,
+    /// `pd1..3`: a pivot of forward dynamics' factorisation.
+    Pd(u8),
+    /// `passive1..3`: M_fp's out-of-plane term `D_i` of a passive link.
+    Passive(u8),
+    /// A tolerance's parameter-only scale.
+    Scale(Scale),
+    /// A value of the other half of the state, by its slot (`x`, `thd2`).
+    State(&'static str),
+    /// `k0, k1, ...`: a coefficient the prepare step computes.
+    Coef(u32),
+}
+
+impl OutputId {
+    /// The name of the local that holds it in the emitted code (lower
+    /// case: `f2`, `a13`, `y2_17`), before each language's prefix.
+    pub fn local(self) -> String {
+        self.to_string().to_lowercase()
+    }
+}
+
+/// The parameter-only scales that tolerances multiply.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Scale {
+    /// `l2_sq`: `l2^2`, the constraint residuals' scale.
+    L2Sq,
+    /// `l2_4`: `l2^4`, the inverse-kinematics discriminants'.
+    L2Pow4,
+    /// `l1_l2`: `l1 l2`, the joint pivots'.
+    L1L2,
+    /// `reach_8`: `(r + l1)^8`, the forward-kinematics denominator's.
+    Reach8,
+    /// `l2_3`: `l2^3`, the determinant of `Phi_x`'s.
+    L2Cubed,
+    /// `inertia`: the inertia scale of forward dynamics' pivots.
+    Inertia,
+}
+
+impl fmt::Display for OutputId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            OutputId::Tau(i) => write!(f, "tau{i}"),
+            OutputId::Acc(i) => write!(f, "acc{i}"),
+            OutputId::Mass(i, j) => write!(f, "A{i}{j}"),
+            OutputId::Kinetic => f.write_str("kinetic"),
+            OutputId::Potential => f.write_str("potential"),
+            OutputId::Regressor(i, k) => write!(f, "Y{i}_{k}"),
+            OutputId::Residual(i) => write!(f, "F{i}"),
+            OutputId::Disc(i) => write!(f, "disc{i}"),
+            OutputId::Pivot(i) => write!(f, "pivot{i}"),
+            OutputId::FkDisc => f.write_str("fk_disc"),
+            OutputId::GramZ => f.write_str("gram_z"),
+            OutputId::DetPhiX => f.write_str("det_phi_x"),
+            OutputId::Pd(i) => write!(f, "pd{i}"),
+            OutputId::Passive(i) => write!(f, "passive{i}"),
+            OutputId::Scale(s) => f.write_str(match s {
+                Scale::L2Sq => "l2_sq",
+                Scale::L2Pow4 => "l2_4",
+                Scale::L1L2 => "l1_l2",
+                Scale::Reach8 => "reach_8",
+                Scale::L2Cubed => "l2_3",
+                Scale::Inertia => "inertia",
+            }),
+            OutputId::State(slot) => f.write_str(slot),
+            OutputId::Coef(k) => write!(f, "k{k}"),
+        }
+    }
+}
+
+/// One output of an entry point.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Output {
-    /// The graph's name for it (`tau1`, `F2`, `det_phi_x`, `th1`).
-    pub name: String,
+    /// Which (`tau1`, `F2`, `det_phi_x`, `th1`).
+    pub id: OutputId,
     /// What it is.
     pub kind: OutputKind,
 }
@@ -298,7 +398,7 @@ pub struct Tolerance {
     /// The factor.
     pub factor: Factor,
     /// The [`OutputKind::Scale`] output it multiplies.
-    pub scale: String,
+    pub scale: OutputId,
 }
 
 /// When a guard passes; a NaN fails every test.
@@ -327,7 +427,7 @@ pub enum Test {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Guard {
     /// The output checked.
-    pub output: String,
+    pub output: OutputId,
     /// The test it must pass.
     pub test: Test,
     /// The tolerance (zero when `None`).
@@ -364,59 +464,60 @@ pub struct Signature {
     pub doc: String,
 }
 
-fn out(name: impl Into<String>, kind: OutputKind) -> Output {
-    Output { name: name.into(), kind }
+fn out(id: OutputId, kind: OutputKind) -> Output {
+    Output { id, kind }
 }
 
-fn guard(output: impl Into<String>, test: Test, tol: Option<(Factor, &str)>, status: Status, arm: Option<u8>) -> Guard {
-    let tolerance = tol.map(|(factor, scale)| Tolerance { factor, scale: scale.into() });
-    Guard { output: output.into(), test, tolerance, status, arm }
+fn guard(output: OutputId, test: Test, tol: Option<(Factor, Scale)>, status: Status, arm: Option<u8>) -> Guard {
+    let tolerance = tol.map(|(factor, scale)| Tolerance { factor, scale: OutputId::Scale(scale) });
+    Guard { output, test, tolerance, status, arm }
 }
 
 /// The outputs and guards that check the kinematics of `form`, the
 /// determinant of `Phi_x` last (see [`Signature::of`]).
 fn form_checks(form: Form) -> (Vec<Output>, Vec<Guard>) {
-    use OutputKind::{Check, Scale};
+    use OutputId::{DetPhiX, Disc, FkDisc, GramZ, Pivot, Residual};
+    use OutputKind::{Check, Scale as S};
     let (mut outputs, mut guards) = (Vec::new(), Vec::new());
     let arms = 1..=3u8;
     match form {
         Form::Mixed => {
-            outputs.extend(arms.clone().map(|i| out(format!("F{i}"), Check)));
-            outputs.push(out("l2_sq", Scale));
+            outputs.extend(arms.clone().map(|i| out(Residual(i), Check)));
+            outputs.push(out(OutputId::Scale(Scale::L2Sq), S));
             guards.extend(arms.map(|i| {
-                let tol = Some((Factor::Consistency, "l2_sq"));
-                guard(format!("F{i}"), Test::AbsAtMost, tol, Status::Inconsistent, Some(i))
+                let tol = Some((Factor::Consistency, Scale::L2Sq));
+                guard(Residual(i), Test::AbsAtMost, tol, Status::Inconsistent, Some(i))
             }));
         }
         Form::Cartesian => {
-            outputs.extend(arms.clone().map(|i| out(format!("disc{i}"), Check)));
-            outputs.extend(arms.clone().map(|i| out(format!("pivot{i}"), Check)));
-            outputs.push(out("l2_4", Scale));
-            outputs.push(out("l1_l2", Scale));
+            outputs.extend(arms.clone().map(|i| out(Disc(i), Check)));
+            outputs.extend(arms.clone().map(|i| out(Pivot(i), Check)));
+            outputs.push(out(OutputId::Scale(Scale::L2Pow4), S));
+            outputs.push(out(OutputId::Scale(Scale::L1L2), S));
             for i in arms.clone() {
-                let tol = Some((Factor::Singular, "l2_4"));
-                guards.push(guard(format!("disc{i}"), Test::AtLeast, tol, Status::Unreachable, Some(i)));
+                let tol = Some((Factor::Singular, Scale::L2Pow4));
+                guards.push(guard(Disc(i), Test::AtLeast, tol, Status::Unreachable, Some(i)));
             }
             for i in arms {
-                let tol = Some((Factor::Singular, "l1_l2"));
-                guards.push(guard(format!("pivot{i}"), Test::AbsAbove, tol, Status::Singular, None));
+                let tol = Some((Factor::Singular, Scale::L1L2));
+                guards.push(guard(Pivot(i), Test::AbsAbove, tol, Status::Singular, None));
             }
         }
         Form::Joint => {
             // The discriminant first: it needs no division, and a pose out of
             // reach whose elbows are nearly collinear has a tiny gram_z (a
             // float build would call it singular).
-            outputs.push(out("fk_disc", Check));
-            outputs.push(out("gram_z", Check));
-            outputs.push(out("reach_8", Scale));
-            let tol = Some((Factor::Singular, "reach_8"));
-            guards.push(guard("fk_disc", Test::AtLeast, None, Status::Unreachable, None));
-            guards.push(guard("gram_z", Test::AbsAbove, tol, Status::Singular, None));
+            outputs.push(out(FkDisc, Check));
+            outputs.push(out(GramZ, Check));
+            outputs.push(out(OutputId::Scale(Scale::Reach8), S));
+            let tol = Some((Factor::Singular, Scale::Reach8));
+            guards.push(guard(FkDisc, Test::AtLeast, None, Status::Unreachable, None));
+            guards.push(guard(GramZ, Test::AbsAbove, tol, Status::Singular, None));
         }
     }
-    outputs.push(out("det_phi_x", Check));
-    outputs.push(out("l2_3", Scale));
-    guards.push(guard("det_phi_x", Test::AbsAbove, Some((Factor::Singular, "l2_3")), Status::Singular, None));
+    outputs.push(out(DetPhiX, Check));
+    outputs.push(out(OutputId::Scale(Scale::L2Cubed), S));
+    guards.push(guard(DetPhiX, Test::AbsAbove, Some((Factor::Singular, Scale::L2Cubed)), Status::Singular, None));
     (outputs, guards)
 }
 
@@ -463,7 +564,7 @@ impl Signature {
             format!("tau_{}{suffix}", form.name()),
             form.groups().to_vec(),
             with_force,
-            (TORQUES, (1..=3).map(|i| format!("tau{i}")).collect()),
+            (TORQUES, (1..=3).map(OutputId::Tau).collect()),
             (Vec::new(), Vec::new()),
             format!("Torques for {state}{force}."),
         )
@@ -478,11 +579,13 @@ impl Signature {
     /// returned on request.
     pub fn forward(with_force: bool) -> Signature {
         let (suffix, force) = force_words(with_force);
-        let pivots = (1..=3).map(|i| out(format!("pd{i}"), OutputKind::Check));
+        let pivots = (1..=3).map(|i| out(OutputId::Pd(i), OutputKind::Check));
         let mut outputs: Vec<Output> = pivots.collect();
-        outputs.push(out("inertia", OutputKind::Scale));
+        outputs.push(out(OutputId::Scale(Scale::Inertia), OutputKind::Scale));
         let guards = (1..=3)
-            .map(|i| guard(format!("pd{i}"), Test::Above, Some((Factor::Singular, "inertia")), Status::Singular, None))
+            .map(|i| {
+                guard(OutputId::Pd(i), Test::Above, Some((Factor::Singular, Scale::Inertia)), Status::Singular, None)
+            })
             .collect();
         Signature::assemble(
             Kind::Forward,
@@ -490,10 +593,7 @@ impl Signature {
             format!("forward_joint{suffix}"),
             vec![TH, THD, TAU],
             with_force,
-            (
-                Results { name: "thdd", doc: "joint accelerations (rad/s^2)" },
-                (1..=3).map(|i| format!("acc{i}")).collect(),
-            ),
+            (Results { name: "thdd", doc: "joint accelerations (rad/s^2)" }, (1..=3).map(OutputId::Acc).collect()),
             (outputs, guards),
             format!("Joint accelerations for joint angles, rates and motor torques{force}."),
         )
@@ -503,7 +603,7 @@ impl Signature {
     /// `th`, row-major (`A[3 i + j]`, symmetric), with the joint checks of
     /// [`Signature::of`].
     pub fn mass() -> Signature {
-        let entries = (1..=3).flat_map(|i| (1..=3).map(move |j| format!("A{i}{j}"))).collect();
+        let entries = (1..=3).flat_map(|i| (1..=3).map(move |j| OutputId::Mass(i, j))).collect();
         Signature::assemble(
             Kind::Mass,
             Form::Joint,
@@ -528,7 +628,7 @@ impl Signature {
             false,
             (
                 Results { name: "energy", doc: "kinetic and potential energy [T, V] (J)" },
-                vec!["kinetic".into(), "potential".into()],
+                vec![OutputId::Kinetic, OutputId::Potential],
             ),
             (Vec::new(), Vec::new()),
             "The kinetic and potential energy of the model at joint angles and rates.".into(),
@@ -540,8 +640,8 @@ impl Signature {
     /// [`Signature::of`]: `Y[17 i + k]` multiplies standard parameter `k`
     /// ([`delta_runtime::regressor::STANDARD`]) in `tau_i`.
     pub fn regressor(form: Form) -> Signature {
-        let columns = delta_runtime::regressor::COLUMNS;
-        let entries = (1..=3).flat_map(|i| (1..=columns).map(move |k| format!("Y{i}_{k}"))).collect();
+        let columns = delta_runtime::regressor::COLUMNS as u8;
+        let entries = (1..=3).flat_map(|i| (1..=columns).map(move |k| OutputId::Regressor(i, k))).collect();
         let state = state_words(form);
         Signature::assemble(
             Kind::Regressor,
@@ -573,18 +673,18 @@ impl Signature {
         name: String,
         given: Vec<Group>,
         with_force: bool,
-        (results, primary): (Results, Vec<String>),
+        (results, primary): (Results, Vec<OutputId>),
         own: (Vec<Output>, Vec<Guard>),
         doc: String,
     ) -> Signature {
-        let mut outputs: Vec<Output> = primary.iter().map(|n| out(n.clone(), OutputKind::Primary)).collect();
+        let mut outputs: Vec<Output> = primary.iter().map(|&n| out(n, OutputKind::Primary)).collect();
         let (checks, mut guards) = form_checks(form);
         outputs.extend(checks);
         outputs.extend(own.0);
         guards.extend(own.1);
         // Last: the results are finite (a non-finite input that no other
         // guard reads shows here).
-        guards.extend(primary.iter().map(|n| guard(n.clone(), Test::Finite, None, Status::Invalid, None)));
+        guards.extend(primary.iter().map(|&n| guard(n, Test::Finite, None, Status::Invalid, None)));
         let mut s = Signature {
             name,
             kind,
@@ -597,34 +697,34 @@ impl Signature {
             doc,
         };
         let state: Vec<Output> =
-            s.state_groups().iter().flat_map(|g| g.slots).map(|n| out(n, OutputKind::State)).collect();
+            s.state_groups().iter().flat_map(|g| g.slots).map(|n| out(OutputId::State(n), OutputKind::State)).collect();
         s.outputs.extend(state);
         s
     }
 
     /// This signature with a model's own singular configurations checked:
-    /// each output of `names` (a [`OutputKind::Check`] the model computes)
+    /// each output of `ids` (a [`OutputKind::Check`] the model computes)
     /// must exceed the singular tolerance times the scale output `scale`,
     /// else the pose is reported [`Status::Singular`]. They come after the
     /// form's and the kind's checks and before the results' finiteness, which
     /// a division by one of them would otherwise fail as an invalid input.
     /// Outputs already present are not added twice.
-    pub fn with_singular_checks(&self, names: &[String], scale: &str) -> Signature {
+    pub fn with_singular_checks(&self, ids: &[OutputId], scale: Scale) -> Signature {
         let mut s = self.clone();
-        let has = |s: &Signature, n: &str| s.outputs.iter().any(|o| o.name == n);
+        let has = |s: &Signature, id: OutputId| s.outputs.iter().any(|o| o.id == id);
         let at = |s: &Signature| s.outputs.iter().position(|o| o.kind == OutputKind::State).unwrap_or(s.outputs.len());
-        if !has(&s, scale) {
+        if !has(&s, OutputId::Scale(scale)) {
             let k = at(&s);
-            s.outputs.insert(k, out(scale, OutputKind::Scale));
+            s.outputs.insert(k, out(OutputId::Scale(scale), OutputKind::Scale));
         }
-        for n in names {
-            if has(&s, n) {
+        for &id in ids {
+            if has(&s, id) {
                 continue;
             }
             let k = at(&s);
-            s.outputs.insert(k, out(n.clone(), OutputKind::Check));
+            s.outputs.insert(k, out(id, OutputKind::Check));
             let k = s.guards.iter().position(|g| g.test == Test::Finite).unwrap_or(s.guards.len());
-            s.guards.insert(k, guard(n.clone(), Test::Above, Some((Factor::Singular, scale)), Status::Singular, None));
+            s.guards.insert(k, guard(id, Test::Above, Some((Factor::Singular, scale)), Status::Singular, None));
         }
         s
     }
@@ -711,7 +811,7 @@ impl Signature {
 impl fmt::Display for Signature {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let groups: Vec<&str> = self.groups().map(|g| g.name).collect();
-        let results: Vec<&str> = self.outputs_of(OutputKind::Primary).map(|o| o.name.as_str()).collect();
+        let results: Vec<String> = self.outputs_of(OutputKind::Primary).map(|o| o.id.to_string()).collect();
         write!(f, "{}({}) -> ({})", self.name, groups.join(", "), results.join(", "))
     }
 }
@@ -771,25 +871,28 @@ mod tests {
     #[test]
     fn a_models_singular_checks_come_before_the_results_finiteness_and_once() {
         let base = Signature::of(Form::Joint, false);
-        let names: Vec<String> = (1..=3).map(|i| format!("passive{i}")).collect();
-        let s = base.with_singular_checks(&names, "l2_sq");
-        assert_eq!(s.with_singular_checks(&names, "l2_sq"), s, "applied twice, the checks are not added again");
-        let guards: Vec<&str> = s.guards.iter().map(|g| g.output.as_str()).collect();
+        let names: Vec<OutputId> = (1..=3).map(OutputId::Passive).collect();
+        let s = base.with_singular_checks(&names, Scale::L2Sq);
+        assert_eq!(s.with_singular_checks(&names, Scale::L2Sq), s, "applied twice, the checks are not added again");
+        let guards: Vec<String> = s.guards.iter().map(|g| g.output.to_string()).collect();
         assert_eq!(
             guards,
             ["fk_disc", "gram_z", "det_phi_x", "passive1", "passive2", "passive3", "tau1", "tau2", "tau3"]
         );
         let g = &s.guards[3];
         assert_eq!((g.test, g.status), (Test::Above, Status::Singular));
-        assert_eq!(g.tolerance, Some(Tolerance { factor: Factor::Singular, scale: "l2_sq".into() }));
+        assert_eq!(g.tolerance, Some(Tolerance { factor: Factor::Singular, scale: OutputId::Scale(Scale::L2Sq) }));
         // The checks and their scale are outputs ahead of the state returned.
-        let kinds = |n: &str| s.outputs.iter().find(|o| o.name == n).map(|o| o.kind);
-        assert_eq!((kinds("passive2"), kinds("l2_sq")), (Some(OutputKind::Check), Some(OutputKind::Scale)));
+        let kinds = |n: OutputId| s.outputs.iter().find(|o| o.id == n).map(|o| o.kind);
+        assert_eq!(
+            (kinds(OutputId::Passive(2)), kinds(OutputId::Scale(Scale::L2Sq))),
+            (Some(OutputKind::Check), Some(OutputKind::Scale))
+        );
         let first_state = s.outputs.iter().position(|o| o.kind == OutputKind::State).unwrap();
         assert!(s.outputs[first_state..].iter().all(|o| o.kind == OutputKind::State));
         assert_eq!(s.outputs.len(), base.outputs.len() + 4);
         // A scale the form has already is not added again.
-        let m = Signature::mixed(false).with_singular_checks(&names, "l2_sq");
+        let m = Signature::mixed(false).with_singular_checks(&names, Scale::L2Sq);
         assert_eq!(m.outputs.len(), Signature::mixed(false).outputs.len() + 3);
     }
 
@@ -803,7 +906,7 @@ mod tests {
         assert_eq!(pd.len(), 3);
         assert!(pd.iter().all(|g| g.status == Status::Singular));
         // The joint checks come before the pivots, the finite results last.
-        let names: Vec<&str> = f.guards.iter().map(|g| g.output.as_str()).collect();
+        let names: Vec<String> = f.guards.iter().map(|g| g.output.to_string()).collect();
         assert_eq!(names, ["fk_disc", "gram_z", "det_phi_x", "pd1", "pd2", "pd3", "acc1", "acc2", "acc3"]);
         let m = Signature::mass();
         assert_eq!(m.outputs_of(OutputKind::Primary).count(), 9);
@@ -814,7 +917,8 @@ mod tests {
         assert_eq!(names.iter().filter(|n| n.starts_with("tau_")).count(), 6);
         let y = Signature::regressor(Form::Joint);
         assert_eq!(y.outputs_of(OutputKind::Primary).count(), 51);
-        assert_eq!(y.outputs_of(OutputKind::Primary).nth(17).map(|o| o.name.as_str()), Some("Y2_1"));
+        assert_eq!(y.outputs_of(OutputKind::Primary).nth(17).map(|o| o.id), Some(OutputId::Regressor(2, 1)));
+        assert_eq!(OutputId::Regressor(2, 1).to_string(), "Y2_1");
         assert_eq!(y.inputs().count(), 9);
     }
 }

@@ -7,8 +7,8 @@
 use clap::{Args, ValueEnum};
 use delta_codegen::builder::{check_out_dir, write_all};
 use delta_codegen::emit::{Float, Trig};
-use delta_codegen::Model;
 use delta_codegen::Builder;
+use delta_codegen::Model;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

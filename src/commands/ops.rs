@@ -4,12 +4,12 @@
 
 use crate::cli::{EntryArg, OpsArgs};
 use delta_codegen::emit::checks::CheckCounts;
-use delta_codegen::Model;
 use delta_codegen::op::Op;
 use delta_codegen::ops::OpCounts;
 use delta_codegen::optimize::{cost::CostModel, Options};
 use delta_codegen::pipeline;
 use delta_codegen::signature::Form;
+use delta_codegen::Model;
 use delta_runtime::count::{measure, Counted};
 use delta_runtime::sample::{consistent_states, Limits};
 use delta_runtime::{ForwardDynamics, Full, InverseDynamics, JointState, MixedState, Params, Regressor, Simplified};

@@ -8,9 +8,9 @@ use delta_codegen::emit::c::CBackend;
 use delta_codegen::emit::rust::RustBackend;
 use delta_codegen::emit::st::StBackend;
 use delta_codegen::emit::{Backend, Float, Trig};
-use delta_codegen::Model;
 use delta_codegen::optimize::Options;
 use delta_codegen::pipeline;
+use delta_codegen::Model;
 
 #[test]
 fn generating_twice_gives_identical_files() {

@@ -9,8 +9,8 @@ use crate::common;
 
 use crate::common::param_sets;
 use crate::common::st::{Program, Value};
-use delta_codegen::Model;
 use delta_codegen::Builder;
+use delta_codegen::Model;
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};
 use delta_runtime::{Error, ForwardDynamics, InverseDynamics, JointState, MixedState, Params, Regressor};

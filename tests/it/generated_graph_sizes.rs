@@ -2,9 +2,9 @@
 //! a hash-consed DAG and as trees. Printed for the record (`--nocapture`),
 //! and checked for what hash-consing must achieve.
 
-use delta_codegen::Model;
 use delta_codegen::op::Op;
 use delta_codegen::pipeline;
+use delta_codegen::Model;
 
 #[test]
 fn graph_sizes_of_each_model() {

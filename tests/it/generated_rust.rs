@@ -4,9 +4,9 @@
 
 use crate::common::interpreted::Interpreted;
 use crate::common::{assert_close, param_sets};
-use delta_codegen::Model;
 use delta_codegen::op::Op;
 use delta_codegen::Builder;
+use delta_codegen::Model;
 use delta_generated::{Full, PaperForm, Simplified};
 use delta_runtime::count::{measure, Counted};
 use delta_runtime::sample::{consistent_states, Limits, SplitMix64};

@@ -8,9 +8,9 @@
 
 use crate::common::golden::check_all;
 use delta_codegen::emit::{File, Float, Trig};
-use delta_codegen::Model;
 use delta_codegen::signature::Form;
 use delta_codegen::Builder;
+use delta_codegen::Model;
 use delta_runtime::Params;
 use std::path::{Path, PathBuf};
 

@@ -8,8 +8,8 @@ use crate::common::cli::delta;
 use crate::common::st::{Program, Value};
 use delta_codegen::emit::st::StBackend;
 use delta_codegen::emit::{plcopen_project, Backend, File, Float, ModelProgram};
-use delta_codegen::Model;
 use delta_codegen::Builder;
+use delta_codegen::Model;
 use roxmltree::{Document, Node};
 use std::sync::OnceLock;
 

@@ -9,18 +9,18 @@
 //! serves every robot.
 
 pub(crate) mod arms;
-pub(crate) mod mechanics;
-mod steps;
 mod full;
 mod kinematics;
+pub(crate) mod mechanics;
 mod paper;
 mod simplified;
+mod steps;
 
 pub(crate) use steps::build;
 
 use crate::graph::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
-use crate::signature::{self as sig, Signature};
+use crate::signature::{self as sig, OutputId, Signature};
 use std::fmt;
 
 /// Which model.
@@ -120,7 +120,7 @@ pub(crate) struct ModelGraph {
     /// The graph.
     pub graph: Graph,
     /// Every value the form defines, by the signature's output names.
-    named: Vec<(String, Id)>,
+    named: Vec<(OutputId, Id)>,
     /// The nodes whose polynomial normal forms help the optimiser: the
     /// Euler-Lagrange terms and the constraint Jacobian (in the form's
     /// variables).
@@ -129,22 +129,22 @@ pub(crate) struct ModelGraph {
 
 impl ModelGraph {
     /// The node of each output of the signature, in its order.
-    pub fn outputs(&self) -> Result<Vec<(String, Id)>, String> {
+    pub fn outputs(&self) -> Result<Vec<(OutputId, Id)>, String> {
         self.signature
             .outputs
             .iter()
             .map(|o| {
-                let id = self.named.iter().find(|(n, _)| *n == o.name).map(|v| v.1);
-                let id = id.ok_or_else(|| format!("{}: the model has no output {}", self.signature.name, o.name))?;
-                Ok((o.name.clone(), id))
+                let id = self.named(o.id);
+                let id = id.ok_or_else(|| format!("{}: the model has no output {}", self.signature.name, o.id))?;
+                Ok((o.id, id))
             })
             .collect()
     }
 
-    /// The node of the value the form named `name` (an output, or an
+    /// The node of the value the form named `id` (an output, or an
     /// intermediate such as `tau1` in the regressor's graph).
-    pub fn named(&self, name: &str) -> Option<Id> {
-        self.named.iter().find(|(n, _)| n == name).map(|v| v.1)
+    pub fn named(&self, id: OutputId) -> Option<Id> {
+        self.named.iter().find(|(n, _)| *n == id).map(|v| v.1)
     }
 
     /// The nodes whose normal forms help the optimiser (the `hints` field).
@@ -167,12 +167,12 @@ mod tests {
 
     /// Evaluates the named outputs of `m` at the D3-1200 and `inputs` (by
     /// name; the others zero).
-    fn eval_named(m: &ModelGraph, names: &[&str], inputs: &[(&str, f64)]) -> Vec<f64> {
+    fn eval_named(m: &ModelGraph, names: &[OutputId], inputs: &[(&str, f64)]) -> Vec<f64> {
         let params = delta_runtime::Params::d3_1200().fields();
         let p: Vec<f64> = m.graph.params().iter().map(|n| params.iter().find(|f| f.0 == n).unwrap().1).collect();
         let v: Vec<f64> =
             m.graph.inputs().iter().map(|n| inputs.iter().find(|i| i.0 == n).map_or(0.0, |i| i.1)).collect();
-        let roots: Vec<Id> = names.iter().map(|n| m.named(n).unwrap()).collect();
+        let roots: Vec<Id> = names.iter().map(|&n| m.named(n).unwrap()).collect();
         m.graph.eval(&roots, &v, &p)
     }
 
@@ -187,11 +187,13 @@ mod tests {
         let mixed = build(Model::Full, &Signature::of(Form::Mixed, false), None).unwrap();
         for th in [[0.4, 0.4, 0.4], [0.1, 0.7, -0.2], [1.2, 0.3, 0.9], [-0.3, -0.1, 0.5]] {
             let angles = [("th1", th[0]), ("th2", th[1]), ("th3", th[2])];
-            let v = eval_named(&joint, &["det_phi_x", "x", "y", "z"], &angles);
+            let xyz = sig::X.slots.map(OutputId::State);
+            let v = eval_named(&joint, &[OutputId::DetPhiX, xyz[0], xyz[1], xyz[2]], &angles);
             assert!(v.iter().all(|e| e.is_finite()), "{th:?}: {v:?}");
             let mut state = angles.to_vec();
             state.extend([("x", v[1]), ("y", v[2]), ("z", v[3])]);
-            let w = eval_named(&mixed, &["det_phi_x", "F1", "F2", "F3"], &state);
+            let f = [1, 2, 3].map(OutputId::Residual);
+            let w = eval_named(&mixed, &[OutputId::DetPhiX, f[0], f[1], f[2]], &state);
             assert!(w[1..].iter().all(|f| f.abs() < 1e-12), "{th:?}: not on the constraints: {w:?}");
             assert!((v[0] - w[0]).abs() <= 1e-12 * w[0].abs(), "{th:?}: {} against {}", v[0], w[0]);
         }
@@ -203,8 +205,8 @@ mod tests {
         let mut m = build(Model::Full, &sig, None).unwrap();
         assert_eq!(crate::pipeline::check_linear(&m), Ok(()));
         // m0's column in place of m1 a1's: tau is no longer Y phi.
-        let m0 = m.named("Y1_1").unwrap();
-        for entry in m.named.iter_mut().filter(|(n, _)| n == "Y1_4") {
+        let m0 = m.named(OutputId::Regressor(1, 1)).unwrap();
+        for entry in m.named.iter_mut().filter(|(n, _)| *n == OutputId::Regressor(1, 4)) {
             entry.1 = m0;
         }
         let err = crate::pipeline::check_linear(&m).unwrap_err();

@@ -100,9 +100,9 @@ pub fn rotation_paper<'c>(s: &Symbols<'c>, i: usize) -> Expr<'c> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::derive::PARAMS;
     use crate::graph::dsl::{Ctx, Vec3};
     use crate::graph::Id;
-    use crate::derive::PARAMS;
     use crate::pipeline::validation::{robots, state, Rng};
     use crate::signature::{self as sig, Group};
 

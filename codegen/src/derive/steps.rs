@@ -13,15 +13,15 @@
 //!    more, the mass matrix, forward dynamics, the energies, the regressor);
 //! 6. [`check_given`]: no output reads an input the entry point is not given.
 
-use super::{arms, full, kinematics, paper, simplified, Model, ModelGraph, Symbols, PARAMS};
-use crate::graph::diff::time_derivative;
-use crate::graph::dsl::{Ctx, Expr, Vec3};
-use crate::graph::{Graph, Id};
 use super::mechanics::{
     cofactors, equations, factorize, factorize_known, phi_x, torques, torques_scaled, Coordinates, Equations,
     Factorized, Known,
 };
-use crate::signature::{self as sig, Form, Group, Kind, Signature};
+use super::{arms, full, kinematics, paper, simplified, Model, ModelGraph, Symbols, PARAMS};
+use crate::graph::diff::time_derivative;
+use crate::graph::dsl::{Ctx, Expr, Vec3};
+use crate::graph::{Graph, Id};
+use crate::signature::{self as sig, Form, Group, Kind, OutputId, Scale, Signature};
 use delta_runtime::params::Param as P;
 use std::collections::HashMap;
 
@@ -31,7 +31,7 @@ use std::collections::HashMap;
 pub(crate) type Rewrite<'a> = &'a dyn Fn(&Graph, &[Id]) -> (Graph, Vec<Id>);
 
 /// The values a form defines, by the names outputs and guards use.
-type Named = Vec<(String, Id)>;
+type Named = Vec<(OutputId, Id)>;
 
 /// The state of an entry point as graph leaves.
 struct Leaves<'c> {
@@ -58,9 +58,9 @@ struct FormEquations {
     scaled: Option<[Id; 3]>,
 }
 
-/// `s` followed by the arm or joint number `i + 1`: `tau1`, `F2`, `pivot3`.
-fn name(s: &str, i: usize) -> String {
-    format!("{s}{}", i + 1)
+/// The arm or joint number of index `i`: 1 to 3.
+fn arm(i: usize) -> u8 {
+    i as u8 + 1
 }
 
 /// Builds the graph of `model` for the entry point `signature`, with
@@ -89,9 +89,9 @@ pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite
     let signature = paper_singular_checks(model, signature, &ctx, &st.sym, &form.eq, &mut named);
     let tau = joint_torques(&ctx, &st, &form, &map, &signature)?;
     for (i, t) in tau.iter().enumerate() {
-        named.push((name("tau", i), *t));
+        named.push((OutputId::Tau(arm(i)), *t));
     }
-    named.push(("det_phi_x".into(), form.phi_x.det));
+    named.push((OutputId::DetPhiX, form.phi_x.det));
     kind_outputs(&ctx, &st, model, &signature, tau, energies, &map, &mut named)?;
     // The parts' terms, not their sum: expanded together, M_fp's arms would
     // mix their reciprocals' polynomials (a single part is its own sum).
@@ -203,11 +203,11 @@ fn scales(sym: &Symbols<'_>) -> Named {
     let l2 = sym.p(P::L2);
     let l1 = sym.p(P::L1);
     vec![
-        ("l2_sq".into(), (l2 * l2).id()),
-        ("l2_3".into(), (l2 * l2 * l2).id()),
-        ("l2_4".into(), (l2 * l2 * l2 * l2).id()),
-        ("l1_l2".into(), (l1 * l2).id()),
-        ("reach_8".into(), (l1 + sym.p(P::Rf) - sym.p(P::Re)).powi(8).id()),
+        (OutputId::Scale(Scale::L2Sq), (l2 * l2).id()),
+        (OutputId::Scale(Scale::L2Cubed), (l2 * l2 * l2).id()),
+        (OutputId::Scale(Scale::L2Pow4), (l2 * l2 * l2 * l2).id()),
+        (OutputId::Scale(Scale::L1L2), (l1 * l2).id()),
+        (OutputId::Scale(Scale::Reach8), (l1 + sym.p(P::Rf) - sym.p(P::Re)).powi(8).id()),
     ]
 }
 
@@ -219,7 +219,7 @@ fn mixed_form(ctx: &Ctx, sym: &Symbols<'_>, eq: Equations, named: &mut Named) ->
     let l2 = sym.p(P::L2);
     for i in 0..3 {
         let d = rod(ctx, &eq.phi[i]);
-        named.push((name("F", i), (d.norm2() - l2 * l2).id()));
+        named.push((OutputId::Residual(arm(i)), (d.norm2() - l2 * l2).id()));
     }
     let f = ctx.with_graph(|g| factorize(g, phi_x(&eq)));
     FormEquations { eq, phi_x: f, scaled: None }
@@ -243,8 +243,8 @@ fn cartesian_form(
     for (i, a) in arms.iter().enumerate() {
         map.insert(th[i].sin().id(), a.s.id());
         map.insert(th[i].cos().id(), a.c.id());
-        named.push((name("disc", i), a.disc.id()));
-        named.push((name("th", i), a.s.atan2(a.c).id()));
+        named.push((OutputId::Disc(arm(i)), a.disc.id()));
+        named.push((OutputId::State(sig::TH.slots[i]), a.s.atan2(a.c).id()));
     }
     let phi = subst_rows(ctx, &eq.phi, map);
     // Phi_th is diagonal: thd_i = -(Phi_x,i . xd) / Phi_th,ii, and
@@ -274,9 +274,9 @@ fn cartesian_form(
         phi[i][3 + i] = r.pivot.id();
         map.insert(thd[i].id(), r.thd.id());
         map.insert(thdd[i].id(), r.thdd.id());
-        named.push((name("pivot", i), r.pivot.id()));
-        named.push((name("thd", i), r.thd.id()));
-        named.push((name("thdd", i), r.thdd.id()));
+        named.push((OutputId::Pivot(arm(i)), r.pivot.id()));
+        named.push((OutputId::State(sig::THD.slots[i]), r.thd.id()));
+        named.push((OutputId::State(sig::THDD.slots[i]), r.thdd.id()));
     }
     let e = ctx.with_graph(|g| g.substitute(&eq.e, map));
     let eq = Equations { e: std::array::from_fn(|k| e[k]), phi };
@@ -301,8 +301,8 @@ fn joint_form(
     let l1 = sym.p(P::L1);
     let fk = kinematics::forward(sym);
     let pos = fk.x;
-    named.push(("gram_z".into(), fk.denominator.id()));
-    named.push(("fk_disc".into(), fk.disc.id()));
+    named.push((OutputId::GramZ, fk.denominator.id()));
+    named.push((OutputId::FkDisc, fk.disc.id()));
     for (k, c) in pos.to_array().iter().enumerate() {
         map.insert(x.to_array()[k].id(), c.id());
     }
@@ -366,9 +366,9 @@ fn joint_form(
     for k in 0..3 {
         map.insert(xd.to_array()[k].id(), vel[k]);
         map.insert(xdd.to_array()[k].id(), acc[k]);
-        named.push((sig::X.slots[k].into(), pos.to_array()[k].id()));
-        named.push((sig::XD.slots[k].into(), vel[k]));
-        named.push((sig::XDD.slots[k].into(), acc[k]));
+        named.push((OutputId::State(sig::X.slots[k]), pos.to_array()[k].id()));
+        named.push((OutputId::State(sig::XD.slots[k]), vel[k]));
+        named.push((OutputId::State(sig::XDD.slots[k]), acc[k]));
     }
     let e = ctx.with_graph(|g| g.substitute(&eq.e, map));
     Ok(FormEquations {
@@ -391,12 +391,12 @@ fn paper_singular_checks(
 ) -> Signature {
     match model {
         Model::PaperForm => {
-            let names: Vec<String> = (0..3).map(|i| name("passive", i)).collect();
-            for (i, n) in names.iter().enumerate() {
+            let ids: Vec<OutputId> = (0..3).map(|i| OutputId::Passive(arm(i))).collect();
+            for (i, &id) in ids.iter().enumerate() {
                 let d = rod(ctx, &eq.phi[i]);
-                named.push((n.clone(), paper::out_of_plane(sym, i, d).1.id()));
+                named.push((id, paper::out_of_plane(sym, i, d).1.id()));
             }
-            signature.with_singular_checks(&names, "l2_sq")
+            signature.with_singular_checks(&ids, Scale::L2Sq)
         }
         Model::Simplified | Model::Full => signature.clone(),
     }
@@ -447,7 +447,7 @@ fn kind_outputs(
             let m = ctx.with_graph(|g| joint_mass(g, tau, st.thdd.map(Expr::id)));
             if signature.kind == Kind::Mass {
                 for (k, v) in m.iter().flatten().enumerate() {
-                    named.push((format!("A{}{}", k / 3 + 1, k % 3 + 1), *v));
+                    named.push((OutputId::Mass(arm(k / 3), arm(k % 3)), *v));
                 }
             } else {
                 forward(ctx, &st.sym, tau, m, st.thdd, named);
@@ -455,8 +455,8 @@ fn kind_outputs(
         }
         Kind::Energy => {
             let e = ctx.with_graph(|g| g.substitute(&energies, map));
-            named.push(("kinetic".into(), e[0]));
-            named.push(("potential".into(), e[1]));
+            named.push((OutputId::Kinetic, e[0]));
+            named.push((OutputId::Potential, e[1]));
         }
         Kind::Regressor => {
             let ids = P::ALL.map(|p| ctx.param(p.name()).id());
@@ -465,7 +465,7 @@ fn kind_outputs(
                 .map_err(|e| format!("{}: {model}: {e}", signature.name))?;
             for (i, row) in y.iter().enumerate() {
                 for (k, v) in row.iter().enumerate() {
-                    named.push((format!("Y{}_{}", i + 1, k + 1), *v));
+                    named.push((OutputId::Regressor(arm(i), arm(k)), *v));
                 }
             }
         }
@@ -502,32 +502,26 @@ fn joint_mass(g: &mut Graph, tau: [Id; 3], thdd: [Id; 3]) -> [[Id; 3]; 3] {
 /// Forward dynamics on top of the joint form's torques: `b` is `tau` at
 /// `thdd = 0`, `acc = A^-1 (tau_in - b)` by `L D L^T` with pivots `pd1..3`;
 /// the platform acceleration outputs are re-expressed with `acc` for `thdd`.
-fn forward(
-    ctx: &Ctx,
-    sym: &Symbols<'_>,
-    tau: [Id; 3],
-    m: [[Id; 3]; 3],
-    thdd: [Expr<'_>; 3],
-    named: &mut Vec<(String, Id)>,
-) {
+fn forward(ctx: &Ctx, sym: &Symbols<'_>, tau: [Id; 3], m: [[Id; 3]; 3], thdd: [Expr<'_>; 3], named: &mut Named) {
     let zero = ctx.constant(0.0).id();
     let at_rest: HashMap<Id, Id> = thdd.iter().map(|a| (a.id(), zero)).collect();
     let b = ctx.with_graph(|g| g.substitute(&tau, &at_rest));
     let rhs: [Id; 3] = std::array::from_fn(|i| (ctx.input(sig::TAU.slots[i]) - ctx.expr(b[i])).id());
     let (pivots, acc) = ctx.with_graph(|g| super::mechanics::solve_symmetric(g, m, rhs));
     let solved: HashMap<Id, Id> = thdd.iter().zip(acc).map(|(a, v)| (a.id(), v)).collect();
-    for entry in named.iter_mut().filter(|(n, _)| sig::XDD.slots.contains(&n.as_str())) {
+    let accelerations = sig::XDD.slots.map(OutputId::State);
+    for entry in named.iter_mut().filter(|(n, _)| accelerations.contains(n)) {
         entry.1 = ctx.with_graph(|g| g.substitute(&[entry.1], &solved))[0];
     }
     for i in 0..3 {
-        named.push((format!("pd{}", i + 1), pivots[i]));
-        named.push((format!("acc{}", i + 1), acc[i]));
+        named.push((OutputId::Pd(arm(i)), pivots[i]));
+        named.push((OutputId::Acc(arm(i)), acc[i]));
     }
     // A parameter-only inertia: what the pivots are measured against.
     let (l1, kr) = (sym.p(P::L1), sym.p(P::Kr));
     let masses = sym.p(P::M0) + sym.p(P::Mp) + sym.p(P::M1) + sym.p(P::M2);
     let inertia = masses * l1 * l1 + sym.p(P::I1) + sym.p(P::I2) + sym.p(P::I3) * kr * kr;
-    named.push(("inertia".into(), inertia.id()));
+    named.push((OutputId::Scale(Scale::Inertia), inertia.id()));
 }
 
 /// The regressor of the torques `tau` in the standard parameters

@@ -24,7 +24,7 @@
 
 use super::{Block, Expr, Program, Stmt};
 use crate::graph::op::Op;
-use crate::signature::{OutputKind, Signature, Status, Test};
+use crate::signature::{OutputId, OutputKind, Signature, Status, Test};
 use std::collections::{HashMap, HashSet};
 
 /// The largest magnitude an input may have (the runtime's, which the
@@ -49,7 +49,7 @@ pub enum Step {
     /// Straight-line statements (a backend writes them as it writes a block).
     Run(Block),
     /// Binds a named output (a guarded value or a result) to its value.
-    Bind(String, Expr),
+    Bind(OutputId, Expr),
     /// Guard `i` of the signature (never a finiteness guard): when it
     /// fails, its status, and nothing after it runs.
     Guard(usize),
@@ -81,25 +81,24 @@ pub fn plan(program: &Program, sig: &Signature) -> Result<Vec<Step>, String> {
         if g.test == Test::Finite {
             continue;
         }
-        let value = result(eval, &g.output)?;
+        let value = eval.result(g.output)?.clone();
         p.expr(&value);
         p.flush();
-        p.steps.push(Step::Bind(g.output.clone(), value.clone()));
+        p.steps.push(Step::Bind(g.output, value.clone()));
         p.steps.push(Step::Guard(i));
         p.facts.learn(g.test, g.tolerance.is_some(), &value, &p.defs);
     }
     for s in &eval.stmts {
         p.temp(s.temp);
     }
-    let bound: HashSet<&str> =
-        sig.guards.iter().filter(|g| g.test != Test::Finite).map(|g| g.output.as_str()).collect();
+    let bound: HashSet<OutputId> = sig.guards.iter().filter(|g| g.test != Test::Finite).map(|g| g.output).collect();
     for (name, value) in &eval.results {
         let checked =
-            sig.outputs.iter().any(|o| o.name == *name && matches!(o.kind, OutputKind::Primary | OutputKind::Check));
-        if checked && !bound.contains(name.as_str()) {
+            sig.outputs.iter().any(|o| o.id == *name && matches!(o.kind, OutputKind::Primary | OutputKind::Check));
+        if checked && !bound.contains(name) {
             p.expr(value);
             p.flush();
-            p.steps.push(Step::Bind(name.clone(), value.clone()));
+            p.steps.push(Step::Bind(*name, value.clone()));
         }
     }
     p.flush();
@@ -160,7 +159,7 @@ pub enum Operand<'a> {
     /// A value of the block (an operation's argument).
     Value(&'a Expr),
     /// The named output bound by [`Step::Bind`] (a guarded value or a result).
-    Output(&'a str),
+    Output(OutputId),
     /// Guard tolerance `k` of the entry point (the model's prepared
     /// tolerances, [`super::program::EntryProgram::guard_tolerances`]).
     Tolerance(usize),
@@ -203,13 +202,13 @@ pub fn check_test<'a>(
             CheckTest { all: vec![c], status: Status::Singular, arm: None }
         }
         Step::Finite(js) => CheckTest {
-            all: js.iter().map(|&j| Comparison::Finite(Operand::Output(&sig.guards[j].output))).collect(),
+            all: js.iter().map(|&j| Comparison::Finite(Operand::Output(sig.guards[j].output))).collect(),
             status: Status::Invalid,
             arm: None,
         },
         Step::Guard(j) => {
             let g = &sig.guards[*j];
-            let v = Operand::Output(&g.output);
+            let v = Operand::Output(g.output);
             let tol = guard_tolerances.get(*j).copied().flatten().map_or(Operand::Zero, Operand::Tolerance);
             let c = match g.test {
                 Test::AbsAtMost => compare(v, true, AtMost, tol),
@@ -278,11 +277,6 @@ pub struct CheckCounts {
 pub fn counts(program: &Program, sig: &Signature) -> Result<CheckCounts, String> {
     let domains = plan(program, sig)?.iter().filter(|s| matches!(s, Step::Domain(..))).count();
     Ok(CheckCounts { inputs: sig.inputs().count(), guards: sig.guards.len(), domains })
-}
-
-/// The value of the output `name`.
-fn result(b: &Block, name: &str) -> Result<Expr, String> {
-    b.results.iter().find(|(n, _)| n == name).map(|r| r.1.clone()).ok_or(format!("output {name} missing"))
 }
 
 struct Planner<'b> {
@@ -549,7 +543,7 @@ mod tests {
         let r = g.sqrt(xx); // a square: proven non-negative
         let s = g.sqrt(y); // unproven
         let q = g.div(r, s); // y >= 0 leaves y = 0: the root may still be zero
-        let p = elaborate(&g, &[("kinetic".into(), q)], &[], None).unwrap();
+        let p = elaborate(&g, &[(crate::signature::OutputId::Kinetic, q)], &[], None).unwrap();
         let steps = plan(&p, &bare()).unwrap();
         let domains: Vec<Domain> =
             steps.iter().filter_map(|s| if let Step::Domain(d, _) = s { Some(*d) } else { None }).collect();
@@ -564,7 +558,7 @@ mod tests {
         let c = g.cos(x);
         let a = g.mul(s, c);
         let b = g.add(a, s);
-        let p = elaborate(&g, &[("out".into(), b)], &[], None).unwrap();
+        let p = elaborate(&g, &[(crate::signature::OutputId::Tau(1), b)], &[], None).unwrap();
         let steps = plan(&p, &bare()).unwrap();
         let mut planned = temps(&steps);
         planned.sort();

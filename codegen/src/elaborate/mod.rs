@@ -13,15 +13,18 @@
 //!
 //! Beside the statements, this stage holds the plans every backend spells:
 //! the checked order of an entry point and its check tests ([`checks`]),
-//! and the self-test's calls ([`selftest`]).
+//! the parameter check ([`params`]) and the self-test's calls
+//! ([`selftest`]).
 
 pub mod checks;
+pub mod params;
 pub mod program;
 pub mod selftest;
 
 use crate::graph::op::Op;
 use crate::graph::ops::{dag_counts_where, OpCounts};
 use crate::graph::{Graph, Id, Node};
+use crate::signature::OutputId;
 use std::collections::HashMap;
 
 /// An expression of the elaborated program.
@@ -80,10 +83,15 @@ pub struct Block {
     /// The statements, in order.
     pub stmts: Vec<Stmt>,
     /// The results.
-    pub results: Vec<(String, Expr)>,
+    pub results: Vec<(OutputId, Expr)>,
 }
 
 impl Block {
+    /// The value of the result `id`.
+    pub fn result(&self, id: OutputId) -> Result<&Expr, String> {
+        self.results.iter().find(|(n, _)| *n == id).map(|r| &r.1).ok_or(format!("output {id} missing"))
+    }
+
     /// The parameter names the block reads, sorted and without repeats.
     pub fn params_used(&self) -> Vec<String> {
         let mut out = Vec::new();
@@ -215,7 +223,7 @@ pub(crate) fn block(g: &Graph, roots: &[Id]) -> Block {
         .enumerate()
         .map(|(i, &id)| {
             let ex = e.expr(id, &mut |_| None);
-            (format!("k{i}"), ex)
+            (OutputId::Coef(i as u32), ex)
         })
         .collect();
     e.block.results = results;
@@ -346,7 +354,7 @@ impl<'g> Elaborator<'g> {
 /// (name, value), coefficients become literals and `prepare` is empty.
 pub(crate) fn elaborate(
     g: &Graph,
-    outputs: &[(String, Id)],
+    outputs: &[(OutputId, Id)],
     deferred: &[bool],
     folded: Option<&[(String, f64)]>,
 ) -> Result<Program, String> {
@@ -411,14 +419,14 @@ pub(crate) fn elaborate(
     let mut results = Vec::new();
     for (k, (name, id)) in outputs.iter().enumerate() {
         if !is_deferred(k) {
-            results.push((name.clone(), e.expr(*id, &mut leaf)));
+            results.push((*name, e.expr(*id, &mut leaf)));
         }
     }
     let mark = e.block.stmts.len();
     let mut later = Vec::new();
     for (k, (name, id)) in outputs.iter().enumerate() {
         if is_deferred(k) {
-            later.push((name.clone(), e.expr(*id, &mut leaf)));
+            later.push((*name, e.expr(*id, &mut leaf)));
         }
     }
     let state = Block { stmts: e.block.stmts.split_off(mark), results: later };
@@ -444,7 +452,7 @@ mod tests {
         let a = g.mul(s, y);
         let b = g.add(a, s);
         let c = g.mul(m2, b);
-        let p = elaborate(&g, &[("out".into(), c)], &[], None).unwrap();
+        let p = elaborate(&g, &[(crate::signature::OutputId::Tau(1), c)], &[], None).unwrap();
         assert_eq!(p.eval.stmts.len(), 1);
         assert_eq!(p.eval.stmts[0].value, Expr::Unary(Op::Sin, Box::new(Expr::Input("x".into()))));
         assert_eq!(p.coefficients, vec![m2]);
@@ -452,7 +460,8 @@ mod tests {
         let prepare = block(&g, &p.coefficients);
         assert_eq!(prepare.results.len(), 1);
         assert_eq!(prepare.params_used(), vec!["m".to_string()]);
-        let folded = elaborate(&g, &[("out".into(), c)], &[], Some(&[("m".into(), 3.0)])).unwrap();
+        let folded =
+            elaborate(&g, &[(crate::signature::OutputId::Tau(1), c)], &[], Some(&[("m".into(), 3.0)])).unwrap();
         assert!(folded.coefficients.is_empty());
         let Expr::Binary(Op::Mul, k, _) = &folded.eval.results[0].1 else { panic!("product expected") };
         assert_eq!(**k, Expr::Const(6.0));
@@ -468,7 +477,7 @@ mod tests {
         let a = g.mul(c, y);
         let b = g.add(a, s);
         let out = g.add(b, lone);
-        let p = elaborate(&g, &[("out".into(), out)], &[], None).unwrap();
+        let p = elaborate(&g, &[(crate::signature::OutputId::Tau(1), out)], &[], None).unwrap();
         assert!(p.eval.lines(false).iter().all(|l| matches!(l, Line::Single(_))));
         let lines = p.eval.lines(true);
         let x_expr = Expr::Input("x".into());

@@ -3,8 +3,8 @@
 //! (their calls' layout is [`super::selftest`]).
 
 use super::{Block, Expr, Program};
-use crate::graph::ops::OpCounts;
 use crate::derive::Model;
+use crate::graph::ops::OpCounts;
 use crate::signature::{Factor, Signature, Status};
 
 /// One entry point, ready to be written.

@@ -4,8 +4,9 @@
 //! parenthesised expressions, one return point per function; `double` by
 //! default, `float` with `f` literals and `sinf`, `cosf`, ... on request.
 
-use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
+use super::{wrap, Backend, EntryProgram, File, Float, ModelProgram, Spelling, Trig};
 use crate::elaborate::checks::{self, CheckSpelling, Operand, Step};
+use crate::elaborate::params::{param_checks, ParamCheck};
 use crate::elaborate::selftest::{self, RobotTest, SelfTest};
 use crate::elaborate::{Block, Expr, Line};
 use crate::graph::op::Notation;
@@ -21,7 +22,7 @@ pub fn folded_tolerance(float: Float) -> f64 {
         Float::F32 => 1e-6,
     }
 }
-use crate::signature::{param_spec, Form, OutputKind, Relation, Rule, Signature, Status, PARAMS, RELATIONS};
+use crate::signature::{param_spec, Form, OutputId, OutputKind, Signature, Status, PARAMS};
 use serde::Serialize;
 use tinytemplate::TinyTemplate;
 
@@ -247,7 +248,7 @@ impl CBackend {
                     body.push(format!(
                         "{}const delta_real {} = {};",
                         pad(depth),
-                        name.to_lowercase(),
+                        name.local(),
                         self.expr(v, 't', Some(sig))?
                     ));
                     continue;
@@ -262,12 +263,9 @@ impl CBackend {
         }
         let p = pad(depth);
         for (i, o) in sig.outputs_of(OutputKind::Primary).enumerate() {
-            body.push(format!("{p}{results}[{i}] = {};", o.name.to_lowercase()));
+            body.push(format!("{p}{results}[{i}] = {};", o.id.local()));
         }
-        let result = |b: &Block, name: &str| -> Result<String, String> {
-            let r = b.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
-            self.expr(&r.1, 't', Some(sig))
-        };
+        let result = |b: &Block, slot: &'static str| self.expr(b.result(OutputId::State(slot))?, 't', Some(sig));
         if let Some((_, arg, _)) = state {
             // The other half of the state: computed only when asked for.
             body.push(format!("{p}if ({arg} != NULL) {{"));
@@ -491,25 +489,6 @@ fn state_type(sig: &Signature) -> Option<(&'static str, &'static str, &'static s
     }
 }
 
-/// `text` broken into lines of at most `width` characters, at spaces.
-fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut lines: Vec<String> = Vec::new();
-    let mut line = String::new();
-    for word in text.split_whitespace() {
-        if !line.is_empty() && line.len() + 1 + word.len() > width {
-            lines.push(std::mem::take(&mut line));
-        }
-        if !line.is_empty() {
-            line.push(' ');
-        }
-        line.push_str(word);
-    }
-    if !line.is_empty() {
-        lines.push(line);
-    }
-    lines
-}
-
 fn render<C: Serialize>(template: &str, ctx: &C) -> Result<String, String> {
     let mut tt = TinyTemplate::new();
     tt.set_default_formatter(&tinytemplate::format_unescaped);
@@ -528,7 +507,7 @@ impl CheckSpelling for CheckC<'_> {
     fn operand(&self, o: &Operand<'_>) -> Result<String, String> {
         Ok(match o {
             Operand::Value(v) => self.c.expr(v, 't', Some(self.sig))?,
-            Operand::Output(name) => name.to_lowercase(),
+            Operand::Output(name) => name.local(),
             Operand::Tolerance(t) => format!("k->c[{}]", self.m.coefficients + t),
             Operand::Zero => (if self.c.float == Float::F32 { "0.0f" } else { "0.0" }).to_string(),
             Operand::One => self.c.lit(1.0)?,
@@ -577,16 +556,16 @@ impl Backend for CBackend {
         // operation, so not even a signaling NaN raises FE_INVALID), then the
         // rules, which the && reaches only for numbers.
         let min = self.lit(PARAM_MIN_POSITIVE)?;
-        let mut checks: Vec<String> =
-            PARAMS.iter().map(|p| format!("(delta_magnitude_bits(p->{}) <= DELTA_PARAM_MAX_BITS)", p.name)).collect();
-        checks.extend(PARAMS.iter().map(|p| match p.rule {
-            Rule::Positive => format!("(p->{} >= {min})", p.name),
-            Rule::NonNegative => format!("(p->{} >= {zero})", p.name),
-        }));
-        checks.extend(RELATIONS.iter().map(|r| match r {
-            Relation::Below(a, b) => format!("(p->{a} < p->{b})"),
-            Relation::AtMost(a, b) => format!("(p->{a} <= p->{b})"),
-        }));
+        let checks: Vec<String> = param_checks()
+            .into_iter()
+            .map(|c| match c {
+                ParamCheck::Bounded(p) => format!("(delta_magnitude_bits(p->{p}) <= DELTA_PARAM_MAX_BITS)"),
+                ParamCheck::Positive(p) => format!("(p->{p} >= {min})"),
+                ParamCheck::NonNegative(p) => format!("(p->{p} >= {zero})"),
+                ParamCheck::Below(a, b) => format!("(p->{a} < p->{b})"),
+                ParamCheck::AtMost(a, b) => format!("(p->{a} <= p->{b})"),
+            })
+            .collect();
         let statuses = Status::ALL
             .into_iter()
             .map(|s| StatusCtx { name: s.c_name(), value: s.code(), comment: s.code_comment() })

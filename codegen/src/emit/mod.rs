@@ -10,13 +10,13 @@ mod plcopen;
 pub mod rust;
 pub mod st;
 
+use crate::derive::Model;
 /// The check plan and the self-test plan the backends spell (defined by
 /// the elaboration stage; named here too, where the backends' users look).
 pub use crate::elaborate::program::{EntryProgram, Float, ModelProgram};
 use crate::elaborate::Expr;
 pub use crate::elaborate::{checks, selftest};
 use crate::graph::op::{Notation, Op};
-use crate::derive::Model;
 use crate::signature::Signature;
 
 /// How a backend with infix operators and fully parenthesised expressions
@@ -121,4 +121,24 @@ pub fn module_name(m: Model) -> &'static str {
         Model::Full => "full",
         Model::PaperForm => "paper_form",
     }
+}
+
+/// `text` broken into lines of at most `width` characters, at spaces: the
+/// comments of every backend.
+pub(crate) fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.len() + 1 + word.len() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
 }

@@ -11,7 +11,7 @@ use super::{module_name, type_name, Backend, EntryProgram, File, ModelProgram, T
 use crate::elaborate::checks::{self, CompareOp, Comparison, Operand, Step};
 use crate::elaborate::{Block, Expr, Line};
 use crate::graph::op::Notation;
-use crate::signature::{param_spec, Form, Kind, OutputKind, Signature, Status, PARAMS};
+use crate::signature::{param_spec, Form, Kind, OutputId, OutputKind, Signature, Status, PARAMS};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -519,7 +519,7 @@ fn checked_body(e: &EntryProgram, names: &Names<'_>, trig: Trig) -> Result<Vec<T
         match step {
             Step::Run(b) => body.extend(statements(b, names, trig)?),
             Step::Bind(name, value) => {
-                let v = format_ident!("out_{}", name.to_lowercase());
+                let v = format_ident!("out_{}", name.local());
                 let value = expr(value, names)?;
                 body.push(quote! { let #v = #value; });
             }
@@ -537,7 +537,7 @@ fn check_step(e: &EntryProgram, step: &Step, names: &Names<'_>) -> Result<TokenS
         Ok(match o {
             Operand::Value(v) => expr(v, names)?,
             Operand::Output(name) => {
-                let v = format_ident!("out_{}", name.to_lowercase());
+                let v = format_ident!("out_{}", name.local());
                 quote! { #v }
             }
             Operand::Tolerance(k) => {
@@ -577,7 +577,7 @@ fn check_step(e: &EntryProgram, step: &Step, names: &Names<'_>) -> Result<TokenS
         .collect::<Result<Vec<_>, String>>()?;
     let error = match step {
         Step::Guard(j) => {
-            let v = format_ident!("out_{}", e.signature.guards[*j].output.to_lowercase());
+            let v = format_ident!("out_{}", e.signature.guards[*j].output.local());
             rust_error(t.status, t.arm, &v)?
         }
         _ => rust_error(t.status, None, &format_ident!("_"))?,
@@ -599,12 +599,8 @@ fn results(
     trig: Trig,
 ) -> Result<(TokenStream, TokenStream), String> {
     let sig = &e.signature;
-    let result = |b: &Block, out: &str| -> Result<TokenStream, String> {
-        let r = b.results.iter().find(|(n, _)| n == out).ok_or(format!("output {out} missing"))?;
-        expr(&r.1, names)
-    };
-    let results: Vec<_> =
-        sig.outputs_of(OutputKind::Primary).map(|o| format_ident!("out_{}", o.name.to_lowercase())).collect();
+    let result = |b: &Block, slot: &'static str| expr(b.result(OutputId::State(slot))?, names);
+    let results: Vec<_> = sig.outputs_of(OutputKind::Primary).map(|o| format_ident!("out_{}", o.id.local())).collect();
     let n_results = Literal::usize_unsuffixed(results.len());
     if !with_state {
         return Ok((quote! { Result<[T; #n_results], Error> }, quote! { Ok([#(#results),*]) }));
@@ -612,7 +608,7 @@ fn results(
     let later = statements(&e.program.state, names, trig)?;
     let mut fields = Vec::new();
     for g in sig.state_groups() {
-        let values = g.slots.iter().map(|n| result(&e.program.state, n)).collect::<Result<Vec<_>, _>>()?;
+        let values = g.slots.iter().map(|&n| result(&e.program.state, n)).collect::<Result<Vec<_>, _>>()?;
         let f = format_ident!("{}", g.name);
         fields.push(quote! { #f: [#(#values),*] });
     }
@@ -880,8 +876,8 @@ fn expr(e: &Expr, names: &Names) -> Result<TokenStream, String> {
 
 #[cfg(test)]
 mod tests {
-    use crate::emit::Trig;
     use crate::derive::Model;
+    use crate::emit::Trig;
     use crate::Builder;
 
     #[test]

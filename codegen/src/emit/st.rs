@@ -20,12 +20,13 @@
 //! tangent: `delta_finite` tests `ABS(v) <= max` (false for NaN and
 //! infinities), and `delta_atan2` is built on `ATAN`.
 
-use super::{Backend, EntryProgram, File, Float, ModelProgram, Spelling};
+use super::{wrap, Backend, EntryProgram, File, Float, ModelProgram, Spelling};
 use crate::elaborate::checks::{self, CheckSpelling, Operand, Step};
+use crate::elaborate::params::{param_checks, ParamCheck};
 use crate::elaborate::selftest::{self, RobotTest, SelfTest};
 use crate::elaborate::{Block, Expr, Line};
 use crate::graph::op::Op;
-use crate::signature::{param_spec, OutputKind, Relation, Rule, Signature, Status, PARAMS, RELATIONS};
+use crate::signature::{param_spec, OutputId, OutputKind, Signature, Status, PARAMS};
 use delta_runtime::params::{PARAM_MAX, PARAM_MIN_POSITIVE};
 
 /// The longest line the files have: IEC 61131-3 sets no limit, but PLC
@@ -184,15 +185,16 @@ impl StBackend {
         );
         let (pmax, pmin) = (self.lit(PARAM_MAX)?, self.lit(PARAM_MIN_POSITIVE)?);
         let finite: Vec<String> = PARAMS.iter().map(|p| format!("delta_finite(p.{})", p.name)).collect();
-        let mut checks: Vec<String> = PARAMS.iter().map(|p| format!("ABS(p.{}) <= {pmax}", p.name)).collect();
-        checks.extend(PARAMS.iter().map(|p| match p.rule {
-            Rule::Positive => format!("p.{} >= {pmin}", p.name),
-            Rule::NonNegative => format!("p.{} >= {zero}", p.name),
-        }));
-        checks.extend(RELATIONS.iter().map(|r| match r {
-            Relation::Below(a, b) => format!("p.{a} < p.{b}"),
-            Relation::AtMost(a, b) => format!("p.{a} <= p.{b}"),
-        }));
+        let checks: Vec<String> = param_checks()
+            .into_iter()
+            .map(|c| match c {
+                ParamCheck::Bounded(p) => format!("ABS(p.{p}) <= {pmax}"),
+                ParamCheck::Positive(p) => format!("p.{p} >= {pmin}"),
+                ParamCheck::NonNegative(p) => format!("p.{p} >= {zero}"),
+                ParamCheck::Below(a, b) => format!("p.{a} < p.{b}"),
+                ParamCheck::AtMost(a, b) => format!("p.{a} <= p.{b}"),
+            })
+            .collect();
         if selftest {
             s += &format!(
                 "(* 1 when got is further than bound from want, or not a number; else 0.\n   \
@@ -315,19 +317,11 @@ impl StBackend {
         let (state_lines, state_vars) =
             if state { self.statements(&e.program.state, 't', Some(sig))? } else { (Vec::new(), Vec::new()) };
         vars.extend(state_vars.into_iter().filter(|v| !vars.contains(v)).collect::<Vec<_>>());
-        let named: Vec<&str> = sig
-            .outputs
-            .iter()
-            .filter(|o| matches!(o.kind, OutputKind::Primary | OutputKind::Check))
-            .map(|o| o.name.as_str())
-            .collect();
-        vars.extend(named.iter().map(|n| format!("v_{}", n.to_lowercase())));
+        let named = sig.outputs.iter().filter(|o| matches!(o.kind, OutputKind::Primary | OutputKind::Check));
+        vars.extend(named.map(|o| format!("v_{}", o.id.local())));
         s += &declare(&vars, real);
         s += "VAR\n    status : INT;\nEND_VAR\n";
-        let result = |b: &Block, name: &str| -> Result<String, String> {
-            let r = b.results.iter().find(|(n, _)| n == name).ok_or(format!("output {name} missing"))?;
-            self.expr(&r.1, 't', Some(sig))
-        };
+        let result = |b: &Block, slot: &'static str| self.expr(b.result(OutputId::State(slot))?, 't', Some(sig));
         // Refused before any arithmetic: an input that is NaN, infinite or
         // beyond the bound (delta_bounded3 tests NaN with an equality, which
         // is quiet).
@@ -347,7 +341,7 @@ impl StBackend {
                     continue;
                 }
                 Step::Bind(name, v) => {
-                    s += &format!("{}v_{} := {};\n", pad(depth), name.to_lowercase(), self.expr(v, 't', Some(sig))?);
+                    s += &format!("{}v_{} := {};\n", pad(depth), name.local(), self.expr(v, 't', Some(sig))?);
                     continue;
                 }
                 check => self.check_test(m, e, check)?,
@@ -358,7 +352,7 @@ impl StBackend {
         }
         let p = pad(depth);
         for (i, o) in sig.outputs_of(OutputKind::Primary).enumerate() {
-            s += &format!("{p}{results}[{i}] := v_{};\n", o.name.to_lowercase());
+            s += &format!("{p}{results}[{i}] := v_{};\n", o.id.local());
         }
         if state {
             s += &format!("{p}IF with_state THEN\n");
@@ -467,7 +461,7 @@ impl StBackend {
                 array(format!("{}_out", g.name), 3)?;
             }
         }
-        let mut s = format!("(* {} *)\n", wrap(&selftest::describe(test, self.float, m.folded.is_some())));
+        let mut s = format!("(* {} *)\n", comment_lines(&selftest::describe(test, self.float, m.folded.is_some())));
         s += &format!(
             "FUNCTION delta_{short}_selftest : INT\nVAR\n    p : delta_params;\n    k : delta_{short}_coeffs;\n"
         );
@@ -541,20 +535,8 @@ impl StBackend {
 
 /// `text` in lines of at most 76 characters, continued with three spaces
 /// (inside a comment).
-fn wrap(text: &str) -> String {
-    let mut lines: Vec<String> = vec![String::new()];
-    for word in text.split_whitespace() {
-        let line = lines.last_mut().expect("one line at least");
-        if !line.is_empty() && line.len() + 1 + word.len() > 76 {
-            lines.push(word.to_string());
-        } else {
-            if !line.is_empty() {
-                line.push(' ');
-            }
-            line.push_str(word);
-        }
-    }
-    lines.join("\n   ")
+fn comment_lines(text: &str) -> String {
+    wrap(text, 76).join("\n   ")
 }
 
 /// `text` with every line longer than [`MAX_LINE`] broken at spaces (a
@@ -624,7 +606,7 @@ impl CheckSpelling for CheckSt<'_> {
     fn operand(&self, o: &Operand<'_>) -> Result<String, String> {
         Ok(match o {
             Operand::Value(v) => self.st.expr(v, 't', Some(self.sig))?,
-            Operand::Output(name) => format!("v_{}", name.to_lowercase()),
+            Operand::Output(name) => format!("v_{}", name.local()),
             Operand::Tolerance(t) => format!("k.c[{}]", self.m.coefficients + t),
             Operand::Zero => self.st.lit(0.0)?,
             Operand::One => self.st.lit(1.0)?,

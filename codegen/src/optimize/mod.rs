@@ -86,13 +86,14 @@ pub struct Report {
     pub max_rel_error: f64,
 }
 
-/// An optimised graph.
+/// An optimised graph, its outputs named by `N` (an entry point's
+/// [`crate::signature::OutputId`]s, the prepare step's coefficients).
 #[derive(Clone, Debug)]
-pub(crate) struct Optimized {
+pub(crate) struct Optimized<N> {
     /// The graph.
     pub graph: Graph,
     /// The outputs, in input order.
-    pub outputs: Vec<(String, Id)>,
+    pub outputs: Vec<(N, Id)>,
     /// What happened.
     pub report: Report,
 }
@@ -141,18 +142,18 @@ pub(crate) fn split_counts(g: &Graph, roots: &[Id]) -> (OpCounts, OpCounts) {
 /// `hints` (for the models: the Euler-Lagrange terms and the constraint
 /// Jacobian) are replaced by their polynomial normal forms where that is
 /// cheaper before the e-graph sees the graph.
-pub(crate) fn optimize(
+pub(crate) fn optimize<N: Clone + std::fmt::Display>(
     graph: &Graph,
-    outputs: &[(String, Id)],
+    outputs: &[(N, Id)],
     hints: &[Id],
     cases: &[Case],
     opts: &Options,
-) -> Result<Optimized, OptimizeError> {
+) -> Result<Optimized<N>, OptimizeError> {
     if cases.is_empty() {
         return Err(OptimizeError::NoValidationCases);
     }
     let roots: Vec<Id> = outputs.iter().map(|o| o.1).collect();
-    let names: Vec<String> = outputs.iter().map(|o| o.0.clone()).collect();
+    let names: Vec<String> = outputs.iter().map(|o| o.0.to_string()).collect();
     let (work, pairs, work_roots) = if opts.normal_forms {
         let (staged, staged_roots) =
             normal::Normalizer::new(graph).max_terms(opts.max_terms).substitute(&roots, hints, &opts.cost);
@@ -192,7 +193,7 @@ pub(crate) fn optimize(
     let max_rel_error = validate::validate((graph, &roots), (&result, &result_roots), &names, cases)
         .map_err(|m| OptimizeError::Validation(m.output, m.case, m.original, m.optimized))?;
     Ok(Optimized {
-        outputs: names.into_iter().zip(result_roots).collect(),
+        outputs: outputs.iter().map(|o| o.0.clone()).zip(result_roots).collect(),
         report: Report {
             egraph_nodes: egraph.total_number_of_nodes(),
             egraph_classes: egraph.number_of_classes(),

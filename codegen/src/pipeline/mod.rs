@@ -30,13 +30,13 @@ pub use selftest::SYNTHETIC;
 pub use validation::OTHER_ROBOTS;
 pub(crate) mod validation;
 
+use crate::derive::{build, signatures, Model, ModelGraph};
 use crate::elaborate::{elaborate, Expr};
 use crate::emit::{EntryProgram, ModelProgram};
 use crate::graph::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::graph::{Graph, Id};
-use crate::derive::{build, signatures, Model, ModelGraph};
 use crate::optimize::{optimize, OptimizeError, Options, Report};
-use crate::signature::{param_index, Factor, Form, Kind, OutputKind, Signature, Test, PARAMS};
+use crate::signature::{param_index, Factor, Form, Kind, OutputId, OutputKind, Signature, Test, PARAMS};
 use std::fmt;
 use std::sync::{Arc, Mutex, OnceLock};
 
@@ -212,10 +212,13 @@ pub fn optimized(model: Model, opts: &Options) -> Result<Arc<Optimized>, Pipelin
 /// is in the regressor's construction).
 pub(crate) fn check_linear(m: &ModelGraph) -> Result<(), String> {
     use delta_runtime::regressor::{COLUMNS, STANDARD};
-    let id = |name: String| m.named(&name).ok_or(format!("the graph has no value {name}"));
-    let tau: Vec<Id> = (1..=3).map(|i| id(format!("tau{i}"))).collect::<Result<_, _>>()?;
-    let y: Vec<Id> =
-        (1..=3).flat_map(|i| (1..=COLUMNS).map(move |k| format!("Y{i}_{k}"))).map(id).collect::<Result<_, _>>()?;
+    let id = |name: OutputId| m.named(name).ok_or(format!("the graph has no value {name}"));
+    let tau: Vec<Id> = (1..=3).map(|i| id(OutputId::Tau(i))).collect::<Result<_, _>>()?;
+    let columns = COLUMNS as u8;
+    let y: Vec<Id> = (1..=3)
+        .flat_map(|i| (1..=columns).map(move |k| OutputId::Regressor(i, k)))
+        .map(id)
+        .collect::<Result<_, _>>()?;
     let cases = validation::validation_cases(m, &validation::robots(), 8, 0x11ea);
     if cases.is_empty() {
         return Err("no validation state".into());
@@ -320,7 +323,7 @@ impl Derived {
                     let e = build(self.model, &derived.signature, Some(&rewrite))
                         .map_err(|m| PipelineError::Derive(self.model, m))?;
                     let (a, b) = (self.roots(derived)?, self.roots(&e)?);
-                    let names: Vec<String> = derived.signature.outputs.iter().map(|o| o.name.clone()).collect();
+                    let names: Vec<String> = derived.signature.outputs.iter().map(|o| o.id.to_string()).collect();
                     crate::optimize::validate::validate((&derived.graph, &a), (&e.graph, &b), &names, &cases)
                         .map_err(|m| fail(OptimizeError::Validation(m.output, m.case, m.original, m.optimized)))?;
                     e
@@ -416,8 +419,8 @@ impl Optimized {
         let err = |e: String| PipelineError::Elaborate(self.model, e);
         let mut programs = Vec::new();
         for e in &self.entries {
-            let outputs: Vec<(String, Id)> =
-                e.signature.outputs.iter().map(|o| o.name.clone()).zip(e.roots.iter().copied()).collect();
+            let outputs: Vec<(OutputId, Id)> =
+                e.signature.outputs.iter().map(|o| o.id).zip(e.roots.iter().copied()).collect();
             let deferred: Vec<bool> = e.signature.outputs.iter().map(|o| o.kind == OutputKind::State).collect();
             let program = elaborate(&e.graph, &outputs, &deferred, folded).map_err(err)?;
             programs.push(program);

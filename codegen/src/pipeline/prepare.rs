@@ -11,7 +11,7 @@ use crate::elaborate::{block, Block};
 use crate::graph::ops::{dag_counts, OpCounts};
 use crate::graph::{Graph, Id, Node};
 use crate::optimize::{optimize, Case, Options};
-use crate::signature::{param_index, PARAMS};
+use crate::signature::{param_index, OutputId, PARAMS};
 use std::collections::HashMap;
 
 /// The shared prepare step.
@@ -100,7 +100,7 @@ pub fn shared(parts: &[(&Graph, &[Id])], opts: &Options) -> Result<Shared, Strin
         let slots = parts.iter().map(|_| Vec::new()).collect();
         return Ok(Shared { block: Block::default(), counts: OpCounts::default(), slots, len: 0 });
     }
-    let names: Vec<(String, Id)> = roots.iter().enumerate().map(|(i, &r)| (format!("k{i}"), r)).collect();
+    let names: Vec<(OutputId, Id)> = roots.iter().enumerate().map(|(i, &r)| (OutputId::Coef(i as u32), r)).collect();
     let optimized = optimize(&joint, &names, &[], &cases(&joint)?, opts).map_err(|e| format!("prepare: {e}"))?;
     // Back from inputs to parameters, in the order of PARAMS.
     let mut g = Graph::new();

@@ -10,7 +10,7 @@
 use super::validation::{param, state, Rng, Robot};
 use super::{Optimized, PipelineError};
 use crate::elaborate::selftest::{RobotTest, SelfCase};
-use crate::signature::{Form, Kind, OutputKind, Signature, Status, Test, GROUPS, PARAMS};
+use crate::signature::{Form, Kind, OutputId, OutputKind, Signature, Status, Test, GROUPS, PARAMS};
 use delta_runtime::params::Param;
 use delta_runtime::Params;
 
@@ -19,11 +19,11 @@ use delta_runtime::Params;
 /// names it, as in the emitted guard chain.
 fn status_of(sig: &Signature, v: &[f64]) -> Result<Status, String> {
     let value =
-        |name: &str| sig.outputs.iter().position(|o| o.name == name).map(|i| v[i]).ok_or(format!("no output {name}"));
+        |id: OutputId| sig.outputs.iter().position(|o| o.id == id).map(|i| v[i]).ok_or(format!("no output {id}"));
     for g in &sig.guards {
-        let x = value(&g.output)?;
+        let x = value(g.output)?;
         let tol = match &g.tolerance {
-            Some(t) => t.factor.value(f64::EPSILON) * value(&t.scale)?,
+            Some(t) => t.factor.value(f64::EPSILON) * value(t.scale)?,
             None => 0.0,
         };
         let pass = match g.test {

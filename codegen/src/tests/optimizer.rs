@@ -1,9 +1,9 @@
 //! The optimiser: exact folding, extraction that counts sharing once,
 //! translation validation, determinism, and the operation-count targets.
 
+use crate::derive::Model;
 use crate::graph::op::Op;
 use crate::graph::Graph;
-use crate::derive::Model;
 use crate::optimize::analysis::{exact_add, exact_div, exact_mul};
 use crate::optimize::validate::{validate, Case};
 use crate::optimize::{convert, cost::CostModel, extract, optimize, split_counts, Options};
@@ -83,7 +83,7 @@ fn pythagoras_needs_the_trig_rules_when_normal_forms_are_off() {
         (0..8).map(|i| Case { inputs: vec![0.3 * i as f64, 1.0 - 0.2 * i as f64], params: vec![] }).collect();
     let ops_with = |groups: Vec<crate::optimize::rules::Group>| {
         let opts = Options { groups, normal_forms: false, ..Options::default() };
-        let o = optimize(&g, &[("f".into(), f)], &[], &cases, &opts).unwrap();
+        let o = optimize(&g, &[("f", f)], &[], &cases, &opts).unwrap();
         split_counts(&o.graph, &[o.outputs[0].1]).0.total()
     };
     use crate::optimize::rules::Group;
@@ -127,13 +127,13 @@ fn normal_forms_remove_pythagoras_and_cancellations() {
     let f = g.sub(u, zk);
     let cases: Vec<Case> =
         (0..8).map(|i| Case { inputs: vec![0.3 * i as f64, 1.0 - 0.2 * i as f64, 0.5], params: vec![1.5] }).collect();
-    let o = optimize(&g, &[("f".into(), f)], &[f], &cases, &Options::default()).unwrap();
+    let o = optimize(&g, &[("f", f)], &[f], &cases, &Options::default()).unwrap();
     let (per_eval, _) = split_counts(&o.graph, &[o.outputs[0].1]);
     assert_eq!(per_eval.total(), 0, "f = y needs no operation");
     assert!(!o.report.fell_back);
     // The normal forms do it: with neither them nor any rule, the work stays.
     let bare = Options { normal_forms: false, groups: Vec::new(), ..Options::default() };
-    let o = optimize(&g, &[("f".into(), f)], &[f], &cases, &bare).unwrap();
+    let o = optimize(&g, &[("f", f)], &[f], &cases, &bare).unwrap();
     assert!(split_counts(&o.graph, &[o.outputs[0].1]).0.total() > 0);
 }
 

@@ -6,9 +6,9 @@
 // `!(a <= tol)` is deliberate: a NaN fails the check instead of passing it.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use delta_codegen::Model;
 use delta_codegen::optimize::Options;
 use delta_codegen::pipeline::{self, Derived, Optimized, PipelineError};
+use delta_codegen::Model;
 use delta_runtime::geometry::{consistency_tol, singular_tol};
 use delta_runtime::kinematics::{cartesian_to_mixed, joint_to_mixed};
 use delta_runtime::real::all_finite;
@@ -37,7 +37,7 @@ impl Graphs {
             Graphs::Optimized(o) => (o.evaluate(entry, inputs, params)?, o.signatures().find(|s| s.name == entry)),
         };
         let sig = sig.ok_or_else(|| PipelineError::Evaluate(format!("no entry point {entry}")))?;
-        Ok(sig.outputs.iter().map(|o| o.name.clone()).zip(values).collect())
+        Ok(sig.outputs.iter().map(|o| o.id.to_string()).zip(values).collect())
     }
 }
 

@@ -3,9 +3,9 @@
 //! form it must match (the cancellations that take M_f from 462 to 164).
 
 use super::Normalizer;
+use crate::derive::Model;
 use crate::graph::diff::{gradient, time_derivative};
 use crate::graph::{Graph, Id};
-use crate::derive::Model;
 use crate::optimize::{split_counts, Options};
 use crate::pipeline;
 
