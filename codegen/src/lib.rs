@@ -2,7 +2,7 @@
 //!
 //! The generator: a Lagrangian written as physics in a small DSL over a
 //! hash-consed expression DAG, differentiated symbolically, turned into
-//! constrained inverse dynamics for the models of docs/model.md ([`derive`]),
+//! constrained inverse dynamics for the models of docs/model.md ([`mod@derive`]),
 //! optimised with an e-graph ([`optimize`]) and written as straight-line
 //! Rust or C ([`emit`]).
 //!
