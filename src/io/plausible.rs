@@ -24,10 +24,17 @@ pub const RANGE_MARGIN: f64 = 0.25;
 /// platform below the elbows) sampled on a grid over the box the arms can
 /// reach. `None` when no sampled point is reachable.
 pub fn joint_range(p: &Params) -> Option<(f64, f64)> {
+    sampled_range(p, GRID, 0.5).map(|(lo, hi)| (lo - RANGE_MARGIN, hi + RANGE_MARGIN))
+}
+
+/// The least and greatest joint angle over the reachable points of a grid
+/// of `n` points per axis over the box the arms can reach, each at
+/// `offset` (0 to 1) of its cell.
+fn sampled_range(p: &Params, n: usize, offset: f64) -> Option<(f64, f64)> {
     let reach = p.r() + p.l1 + p.l2;
-    let at = |k: usize| reach * (2.0 * (k as f64 + 0.5) / GRID as f64 - 1.0);
+    let at = |k: usize| reach * (2.0 * (k as f64 + offset) / n as f64 - 1.0);
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (i, j, k) in (0..GRID).flat_map(|i| (0..GRID).flat_map(move |j| (0..GRID).map(move |k| (i, j, k)))) {
+    for (i, j, k) in (0..n).flat_map(|i| (0..n).flat_map(move |j| (0..n).map(move |k| (i, j, k)))) {
         let x = [at(i), at(j), at(k)];
         let Ok(th) = inverse_kinematics(p, x) else { continue };
         // The platform below the elbows: forward kinematics gives x back.
@@ -39,7 +46,7 @@ pub fn joint_range(p: &Params) -> Option<(f64, f64)> {
             (lo, hi) = (lo.min(a), hi.max(a));
         }
     }
-    (lo <= hi).then_some((lo - RANGE_MARGIN, hi + RANGE_MARGIN))
+    (lo <= hi).then_some((lo, hi))
 }
 
 /// The smallest and largest median sample step (s) that pass without a
@@ -155,33 +162,13 @@ mod tests {
                 assert!(th.iter().all(|a| (lo..=hi).contains(a)), "{x:?}: {th:?} outside {lo}..{hi}");
             }
         }
-        // A grid half as coarse again, and the other robots, stay inside.
+        // What a grid twice as fine finds, for every test robot, stays inside.
         for p in delta_codegen::pipeline::OTHER_ROBOTS.iter().chain([&p]) {
             let (lo, hi) = joint_range(p).unwrap();
-            let fine = fine_range(p, 2 * GRID);
+            let fine = sampled_range(p, 2 * GRID, 0.37).expect("the finer grid reaches poses");
             assert!(fine.0 < fine.1, "the finer grid reaches poses");
             assert!(fine.0 >= lo && fine.1 <= hi, "{fine:?} outside {lo}..{hi}");
         }
-    }
-
-    /// The unwidened range on a grid of `n` points per axis.
-    fn fine_range(p: &Params, n: usize) -> (f64, f64) {
-        let reach = p.r() + p.l1 + p.l2;
-        let at = |k: usize| reach * (2.0 * (k as f64 + 0.37) / n as f64 - 1.0);
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for i in 0..n {
-            for j in 0..n {
-                for k in 0..n {
-                    let x = [at(i), at(j), at(k)];
-                    let Ok(th) = inverse_kinematics(p, x) else { continue };
-                    let Ok(back) = forward_kinematics(p, th) else { continue };
-                    if back.iter().zip(x).all(|(b, x)| (b - x).abs() <= 1e-9 * reach) {
-                        th.iter().for_each(|&a| (lo, hi) = (lo.min(a), hi.max(a)));
-                    }
-                }
-            }
-        }
-        (lo, hi)
     }
 
     #[test]

@@ -36,34 +36,31 @@ fn torque_file(tag: &str) -> (PathBuf, usize) {
     (with_tau, rows)
 }
 
-/// The number of points of each polyline in `svg`.
-fn polylines(svg: &str) -> Vec<usize> {
+/// The points (pixels) of each polyline in `svg`.
+fn polyline_points(svg: &str) -> Vec<Vec<(f64, f64)>> {
     svg.split("<polyline")
         .skip(1)
         .map(|p| {
             let points = p.split("points=\"").nth(1).and_then(|r| r.split('"').next()).unwrap_or("");
-            points.split_whitespace().count()
+            points
+                .split_whitespace()
+                .map(|xy| {
+                    let (x, y) = xy.split_once(',').expect("x,y");
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect()
         })
         .collect()
 }
 
-/// The points of each polyline in `svg` (pixels), with at least `min` of them.
+/// The number of points of each polyline in `svg`.
+fn polylines(svg: &str) -> Vec<usize> {
+    polyline_points(svg).iter().map(Vec::len).collect()
+}
+
+/// The points of the polylines of `svg` with at least `min` of them.
 fn series_points(svg: &str, min: usize) -> Vec<(f64, f64)> {
-    let mut all = Vec::new();
-    for p in svg.split("<polyline").skip(1) {
-        let points = p.split("points=\"").nth(1).and_then(|r| r.split('"').next()).unwrap_or("");
-        let pairs: Vec<(f64, f64)> = points
-            .split_whitespace()
-            .map(|xy| {
-                let (x, y) = xy.split_once(',').expect("x,y");
-                (x.parse().unwrap(), y.parse().unwrap())
-            })
-            .collect();
-        if pairs.len() >= min {
-            all.extend(pairs);
-        }
-    }
-    all
+    polyline_points(svg).into_iter().filter(|p| p.len() >= min).flatten().collect()
 }
 
 /// The legend frames of `svg` (x0, y0, x1, y1): the unfilled rectangles

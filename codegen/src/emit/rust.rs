@@ -336,22 +336,14 @@ fn force_dispatch(e: &EntryProgram, plain: &Signature, with_state: bool) -> Toke
     let (body, plain) =
         (format_ident!("{}", body_name(sig, with_state)), format_ident!("{}", method_name(plain, with_state)));
     let own: Vec<_> = sig.groups().filter(|g| !sig.in_state(g.name) && !sig.extra.contains(g)).collect();
-    let state_param = sig.takes_state().then(|| {
-        let state = format_ident!("{}", sig.form.rust_type());
-        quote! { s: &#state<T>, }
-    });
+    let state_param = state_param(sig);
     let state_arg = sig.takes_state().then(|| quote! { s, });
     let params = own.iter().map(|g| {
         let a = format_ident!("{}", g.name);
         quote! { #a: &[T; 3], }
     });
     let args: Vec<_> = own.iter().map(|g| format_ident!("{}", g.name)).collect();
-    let n = Literal::usize_unsuffixed(sig.outputs_of(OutputKind::Primary).count());
-    let ret = if with_state {
-        quote! { Result<([T; #n], #other<T>), Error> }
-    } else {
-        quote! { Result<[T; #n], Error> }
-    };
+    let ret = return_type(sig, with_state.then_some(&other));
     quote! {
         #(#[doc = #doc])*
         #[inline]
@@ -361,6 +353,25 @@ fn force_dispatch(e: &EntryProgram, plain: &Signature, with_state: bool) -> Toke
                 None => self.#plain(#state_arg #(#args),*),
             }
         }
+    }
+}
+
+/// The state parameter of the methods that take their form's state as one
+/// value (inverse dynamics and the regressor).
+fn state_param(sig: &Signature) -> Option<TokenStream> {
+    sig.takes_state().then(|| {
+        let state = format_ident!("{}", sig.form.rust_type());
+        quote! { s: &#state<T>, }
+    })
+}
+
+/// The return type of a method of `sig`: its results, and with `other` the
+/// other half of the state too.
+fn return_type(sig: &Signature, other: Option<&proc_macro2::Ident>) -> TokenStream {
+    let n = Literal::usize_unsuffixed(sig.outputs_of(OutputKind::Primary).count());
+    match other {
+        Some(other) => quote! { Result<([T; #n], #other<T>), Error> },
+        None => quote! { Result<[T; #n], Error> },
     }
 }
 
@@ -397,10 +408,7 @@ fn entry_method(e: &EntryProgram, with_state: bool, trig: Trig) -> Result<TokenS
     // Inverse dynamics and the regressor take their state as one value, the other kinds each
     // group as an argument of its own.
     let own: Vec<_> = sig.groups().filter(|g| !sig.in_state(g.name)).collect();
-    let state_arg = sig.takes_state().then(|| {
-        let state = format_ident!("{}", sig.form.rust_type());
-        quote! { s: &#state<T>, }
-    });
+    let state_arg = state_param(sig);
     let args = own.iter().map(|g| {
         let a = format_ident!("{}", g.name);
         quote! { #a: &[T; 3] }
@@ -601,9 +609,8 @@ fn results(
     let sig = &e.signature;
     let result = |b: &Block, slot: &'static str| expr(b.result(OutputId::State(slot))?, names);
     let results: Vec<_> = sig.outputs_of(OutputKind::Primary).map(|o| format_ident!("out_{}", o.id.local())).collect();
-    let n_results = Literal::usize_unsuffixed(results.len());
     if !with_state {
-        return Ok((quote! { Result<[T; #n_results], Error> }, quote! { Ok([#(#results),*]) }));
+        return Ok((return_type(sig, None), quote! { Ok([#(#results),*]) }));
     }
     let later = statements(&e.program.state, names, trig)?;
     let mut fields = Vec::new();
@@ -613,7 +620,7 @@ fn results(
         fields.push(quote! { #f: [#(#values),*] });
     }
     Ok((
-        quote! { Result<([T; #n_results], #other<T>), Error> },
+        return_type(sig, Some(other)),
         quote! {
             #(#later)*
             Ok(([#(#results),*], #other { #(#fields),* }))
