@@ -16,7 +16,7 @@ mod paper;
 mod simplified;
 mod steps;
 
-pub(crate) use steps::build;
+pub(crate) use steps::Lagrangian;
 
 use crate::graph::dsl::{Ctx, Expr, Vec3};
 use crate::graph::{Graph, Id};
@@ -183,8 +183,9 @@ mod tests {
         // expands the cofactors of the rods it computes from x and th. At the
         // pose forward kinematics finds, the two must agree. The reciprocal is held by the joint
         // torques' agreement with the hand-derived runtime (tests/).
-        let joint = build(Model::Full, &Signature::of(Form::Joint, false), None).unwrap();
-        let mixed = build(Model::Full, &Signature::of(Form::Mixed, false), None).unwrap();
+        let lagrangian = Lagrangian::derive(Model::Full);
+        let joint = lagrangian.entry(&Signature::of(Form::Joint, false)).unwrap();
+        let mixed = lagrangian.entry(&Signature::of(Form::Mixed, false)).unwrap();
         for th in [[0.4, 0.4, 0.4], [0.1, 0.7, -0.2], [1.2, 0.3, 0.9], [-0.3, -0.1, 0.5]] {
             let angles = [("th1", th[0]), ("th2", th[1]), ("th3", th[2])];
             let xyz = sig::X.slots.map(OutputId::State);
@@ -202,7 +203,7 @@ mod tests {
     #[test]
     fn the_regressor_passes_its_numeric_check_and_a_wrong_column_fails_it() {
         let sig = Signature::regressor(Form::Mixed);
-        let mut m = build(Model::Full, &sig, None).unwrap();
+        let mut m = Lagrangian::derive(Model::Full).entry(&sig).unwrap();
         assert_eq!(crate::pipeline::check_linear(&m), Ok(()));
         // m0's column in place of m1 a1's: tau is no longer Y phi.
         let m0 = m.named(OutputId::Regressor(1, 1)).unwrap();

@@ -1,10 +1,11 @@
-//! One entry point's graph, derived from its model's Lagrangian, one
-//! function per step of docs/model.md:
+//! A model's Lagrangian derived once, and each entry point's graph from
+//! it, one function per step of docs/model.md:
 //!
 //! 1. [`leaves`]: the state as graph leaves, in a fixed order;
-//! 2. [`lagrangian_equations`]: the Euler-Lagrange terms `E` and the
+//! 2. [`Lagrangian::derive`]: the Euler-Lagrange terms `E` and the
 //!    constraint Jacobian `Phi` of the Lagrangian's parts, in the mixed
-//!    coordinates, and [`constraint_rates`], their time derivatives;
+//!    coordinates, once per model; then, per entry point
+//!    ([`Lagrangian::entry`]), [`constraint_rates`], their time derivatives;
 //! 3. the form: [`mixed_form`] keeps the state, [`cartesian_form`] and
 //!    [`joint_form`] substitute the half they are not given (inverse or
 //!    forward kinematics and the rate maps), each identity checked;
@@ -25,7 +26,7 @@ use crate::signature::{self as sig, Form, Group, Kind, OutputId, Scale, Signatur
 use delta_runtime::params::Param as P;
 use std::collections::HashMap;
 
-/// A transformation of the derived equations before the form's kinematics
+/// A transformation of the derived equations before a form's kinematics
 /// are substituted into them: the graph and the `E` and `Phi` nodes in, a
 /// graph holding the old one's nodes (same ids) and the new nodes out.
 pub(crate) type Rewrite<'a> = &'a dyn Fn(&Graph, &[Id]) -> (Graph, Vec<Id>);
@@ -63,57 +64,122 @@ fn arm(i: usize) -> u8 {
     i as u8 + 1
 }
 
-/// Builds the graph of `model` for the entry point `signature`, with
-/// `rewrite` applied to the derived equations of the joint and Cartesian forms.
-///
-/// The Lagrangian is always written in the mixed coordinates; `E` and `Phi`
-/// are derived there. The joint and Cartesian forms then replace the half of
-/// the state they are not given by its kinematics (forward kinematics and the
-/// rate maps, or inverse kinematics and the rate maps), substituted into `E`
-/// and `Phi` before the constrained solve. The rate maps come from the time
-/// derivatives of the constraints (`Phi qd = 0`, `Phi qdd + Phidot qd = 0`),
-/// so they are derived, not written by hand.
-pub(crate) fn build(model: Model, signature: &Signature, rewrite: Option<Rewrite<'_>>) -> Result<ModelGraph, String> {
-    let ctx = Ctx::new();
-    let st = leaves(&ctx, signature);
-    let (eq, part_e, energies) = lagrangian_equations(&ctx, model, &st, signature.form, rewrite);
-    let fddot = constraint_rates(&ctx, &st, &eq);
-    let mut named = scales(&st.sym);
-    // The form's substitution of the other half of the state.
-    let mut map: HashMap<Id, Id> = HashMap::new();
-    let form = match signature.form {
-        Form::Mixed => mixed_form(&ctx, &st.sym, eq, &mut named),
-        Form::Cartesian => cartesian_form(&ctx, &st, signature, eq, &fddot, &mut map, &mut named)?,
-        Form::Joint => joint_form(&ctx, &st, signature, eq, &fddot, &mut map, &mut named)?,
-    };
-    let signature = paper_singular_checks(model, signature, &ctx, &st.sym, &form.eq, &mut named);
-    let tau = joint_torques(&ctx, &st, &form, &map, &signature)?;
-    for (i, t) in tau.iter().enumerate() {
-        named.push((OutputId::Tau(arm(i)), *t));
-    }
-    named.push((OutputId::DetPhiX, form.phi_x.det));
-    kind_outputs(&ctx, &st, model, &signature, tau, energies, &map, &mut named)?;
-    // The parts' terms, not their sum: expanded together, M_fp's arms would
-    // mix their reciprocals' polynomials (a single part is its own sum).
-    let mut hints: Vec<Id> = part_e.iter().flatten().copied().collect();
-    for row in &form.eq.phi {
-        hints.extend(row);
-    }
-    let graph = ctx.into_graph();
-    let mg = ModelGraph { signature, graph, named, hints };
-    check_given(&mg, model)?;
-    Ok(mg)
+/// A model's Lagrangian derived once, for every entry point: the
+/// Euler-Lagrange terms `E` of its parts and the constraint Jacobian `Phi`,
+/// in the mixed coordinates, and its kinetic and potential energies. Each
+/// entry point's graph ([`Lagrangian::entry`]) goes on from a copy.
+#[derive(Clone, Debug)]
+pub(crate) struct Lagrangian {
+    model: Model,
+    /// The state's leaves and the derivation.
+    graph: Graph,
+    /// `E` of each part (M_fp: see derive::paper; the others are one part).
+    parts: Vec<[Id; 6]>,
+    /// `Phi`, one row per arm.
+    phi: [[Id; 6]; 3],
+    /// `T` and `V`.
+    energies: [Id; 2],
 }
 
-/// The state's leaves: every state input and every parameter created in a
+impl Lagrangian {
+    /// Derives `E` and `Phi` of the model's Lagrangian in the mixed
+    /// coordinates (docs/model.md's constrained Euler-Lagrange equations).
+    pub fn derive(model: Model) -> Lagrangian {
+        let ctx = Ctx::new();
+        let st = leaves(&ctx, None);
+        let sym = &st.sym;
+        // The Lagrangian in parts whose Euler-Lagrange terms are simplified
+        // one by one (M_fp: see derive::paper); E is their sum.
+        let (t, v, parts) = match model {
+            Model::Simplified => whole(simplified::energies(sym)),
+            Model::Full => whole(full::energies(sym)),
+            Model::PaperForm => paper::energies_and_parts(sym),
+        };
+        let energies = [t.id(), v.id()];
+        let parts: Vec<Id> = parts.into_iter().map(Expr::id).collect();
+        let constraints = arms::constraints(sym).map(Expr::id);
+        let derived: Vec<Equations> =
+            parts.iter().map(|&l| ctx.with_graph(|g| equations(g, l, constraints, &st.coords))).collect();
+        let parts = derived.iter().map(|d| d.e).collect();
+        let phi = derived[0].phi;
+        Lagrangian { model, graph: ctx.into_graph(), parts, phi, energies }
+    }
+
+    /// The same equations with `rewrite` applied to `E` and `Phi` (the
+    /// optimiser's normal forms, best applied while the state is still
+    /// atoms, before a form substitutes expressions for half of it).
+    pub fn rewritten(&self, rewrite: Rewrite<'_>) -> Lagrangian {
+        let flat: Vec<Id> = self.parts.iter().flatten().chain(self.phi.iter().flatten()).copied().collect();
+        let (graph, new) = rewrite(&self.graph, &flat);
+        let (e_new, phi_new) = new.split_at(6 * self.parts.len());
+        Lagrangian {
+            model: self.model,
+            graph,
+            parts: e_new.chunks(6).map(|c| std::array::from_fn(|k| c[k])).collect(),
+            phi: std::array::from_fn(|i| std::array::from_fn(|k| phi_new[6 * i + k])),
+            energies: self.energies,
+        }
+    }
+
+    /// The graph of the entry point `signature`.
+    ///
+    /// The joint and Cartesian forms replace the half of the state they
+    /// are not given by its kinematics (forward kinematics and the rate
+    /// maps, or inverse kinematics and the rate maps), substituted into `E`
+    /// and `Phi` before the constrained solve. The rate maps come from the
+    /// time derivatives of the constraints (`Phi qd = 0`, `Phi qdd + Phidot
+    /// qd = 0`), so they are derived, not written by hand.
+    pub fn entry(&self, signature: &Signature) -> Result<ModelGraph, String> {
+        let model = self.model;
+        let ctx = Ctx::from_graph(self.graph.clone());
+        let st = leaves(&ctx, Some(signature));
+        let e: [Id; 6] = std::array::from_fn(|k| {
+            let mut sum = ctx.expr(self.parts[0][k]);
+            for p in &self.parts[1..] {
+                sum = sum + ctx.expr(p[k]);
+            }
+            sum.id()
+        });
+        let eq = Equations { e, phi: self.phi };
+        let fddot = constraint_rates(&ctx, &st, &eq);
+        let mut named = scales(&st.sym);
+        // The form's substitution of the other half of the state.
+        let mut map: HashMap<Id, Id> = HashMap::new();
+        let form = match signature.form {
+            Form::Mixed => mixed_form(&ctx, &st.sym, eq, &mut named),
+            Form::Cartesian => cartesian_form(&ctx, &st, signature, eq, &fddot, &mut map, &mut named)?,
+            Form::Joint => joint_form(&ctx, &st, signature, eq, &fddot, &mut map, &mut named)?,
+        };
+        let signature = paper_singular_checks(model, signature, &ctx, &st.sym, &form.eq, &mut named);
+        let tau = joint_torques(&ctx, &st, &form, &map, &signature)?;
+        for (i, t) in tau.iter().enumerate() {
+            named.push((OutputId::Tau(arm(i)), *t));
+        }
+        named.push((OutputId::DetPhiX, form.phi_x.det));
+        kind_outputs(&ctx, &st, model, &signature, tau, self.energies, &map, &mut named)?;
+        // The parts' terms, not their sum: expanded together, M_fp's arms
+        // would mix their reciprocals' polynomials (a single part is its own sum).
+        let mut hints: Vec<Id> = self.parts.iter().flatten().copied().collect();
+        for row in &form.eq.phi {
+            hints.extend(row);
+        }
+        let graph = ctx.into_graph();
+        let mg = ModelGraph { signature, graph, named, hints };
+        check_given(&mg, model)?;
+        Ok(mg)
+    }
+}
+
+/// The state's leaves: every state input, the entry point's other inputs
+/// (none for the Lagrangian itself), and every parameter, created in a
 /// fixed order, so that input and parameter slots are stable.
-fn leaves<'c>(ctx: &'c Ctx, signature: &Signature) -> Leaves<'c> {
+fn leaves<'c>(ctx: &'c Ctx, entry: Option<&Signature>) -> Leaves<'c> {
     for g in &sig::GROUPS[0..6] {
         for n in g.slots {
             ctx.input(n);
         }
     }
-    for n in signature.inputs() {
+    for n in entry.into_iter().flat_map(Signature::inputs) {
         ctx.input(n);
     }
     for p in PARAMS {
@@ -133,58 +199,10 @@ fn leaves<'c>(ctx: &'c Ctx, signature: &Signature) -> Leaves<'c> {
     };
     let coords = Coordinates { q: cat(x.to_array(), th), qd: cat(xd.to_array(), thd), qdd: cat(xdd.to_array(), thdd) };
     let tangents = (0..6).map(|k| (coords.q[k], coords.qd[k])).collect();
-    // Declared above with the signature's inputs: no new leaf.
-    let h_ext = signature.groups().any(|g| *g == sig::H_EXT).then(|| a3(sig::H_EXT).map(Expr::id));
+    // Declared above with the entry point's inputs: no new leaf.
+    let with_force = entry.is_some_and(|s| s.groups().any(|g| *g == sig::H_EXT));
+    let h_ext = with_force.then(|| a3(sig::H_EXT).map(Expr::id));
     Leaves { sym: Symbols { ctx, x, xd, th, thd, tangents }, coords, xdd, thdd, h_ext }
-}
-
-/// `E` and `Phi` of the model's Lagrangian in the mixed coordinates (with
-/// `rewrite` applied in the joint and Cartesian forms), the parts' `E`
-/// (the optimiser's hints), and the kinetic and potential energies.
-fn lagrangian_equations<'c>(
-    ctx: &'c Ctx,
-    model: Model,
-    st: &Leaves<'c>,
-    form: Form,
-    rewrite: Option<Rewrite<'_>>,
-) -> (Equations, Vec<[Id; 6]>, [Id; 2]) {
-    let sym = &st.sym;
-    // The Lagrangian in parts whose Euler-Lagrange terms are simplified one
-    // by one (M_fp: see derive::paper); E is their sum.
-    let (t, v, parts) = match model {
-        Model::Simplified => whole(simplified::energies(sym)),
-        Model::Full => whole(full::energies(sym)),
-        Model::PaperForm => paper::energies_and_parts(sym),
-    };
-    let energies = [t.id(), v.id()];
-    let parts: Vec<Id> = parts.into_iter().map(Expr::id).collect();
-    let constraints = arms::constraints(sym).map(Expr::id);
-    let derived: Vec<Equations> =
-        parts.iter().map(|&l| ctx.with_graph(|g| equations(g, l, constraints, &st.coords))).collect();
-    let mut part_e: Vec<[Id; 6]> = derived.iter().map(|d| d.e).collect();
-    let mut phi = derived[0].phi;
-    // The joint and Cartesian forms substitute expressions for half of the
-    // state; a rewrite (the optimiser's normal forms) is best applied before,
-    // while the state is still atoms.
-    if let Some(rewrite) = rewrite.filter(|_| form != Form::Mixed) {
-        let flat: Vec<Id> = part_e.iter().flatten().chain(phi.iter().flatten()).copied().collect();
-        let new = ctx.with_graph(|g| {
-            let (ng, new) = rewrite(g, &flat);
-            *g = ng;
-            new
-        });
-        let (e_new, phi_new) = new.split_at(6 * part_e.len());
-        part_e = e_new.chunks(6).map(|c| std::array::from_fn(|k| c[k])).collect();
-        phi = std::array::from_fn(|i| std::array::from_fn(|k| phi_new[6 * i + k]));
-    }
-    let e: [Id; 6] = std::array::from_fn(|k| {
-        let mut sum = ctx.expr(part_e[0][k]);
-        for p in &part_e[1..] {
-            sum = sum + ctx.expr(p[k]);
-        }
-        sum.id()
-    });
-    (Equations { e, phi }, part_e, energies)
 }
 
 /// The constraints' second time derivatives `Fddot_i`, for the rate maps

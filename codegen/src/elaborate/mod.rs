@@ -11,13 +11,16 @@
 //!   a temporary is defined just before its first use (short live ranges).
 //! - Dead code never appears: only what the outputs reach is elaborated.
 //!
-//! Beside the statements, this stage holds the plans every backend spells:
+//! The `prepare` step shared by a model's entry points is built here too
+//! (`prepare.rs`). Beside the statements, this stage holds the plans every
+//! backend spells:
 //! the checked order of an entry point and its check tests ([`checks`]),
 //! the parameter check ([`params`]) and the self-test's calls
 //! ([`selftest`]).
 
 pub mod checks;
 pub mod params;
+pub(crate) mod prepare;
 pub mod program;
 pub mod selftest;
 

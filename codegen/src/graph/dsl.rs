@@ -24,6 +24,11 @@ impl Ctx {
         Self::default()
     }
 
+    /// A context that goes on building `graph`.
+    pub fn from_graph(graph: Graph) -> Self {
+        Ctx { graph: RefCell::new(graph) }
+    }
+
     /// A per-evaluation input.
     pub fn input(&self, name: &str) -> Expr<'_> {
         let id = self.graph.borrow_mut().input(name);

@@ -24,14 +24,13 @@
 //! # Ok::<(), delta_codegen::pipeline::PipelineError>(())
 //! ```
 
-mod prepare;
 mod selftest;
 pub use selftest::SYNTHETIC;
 pub use validation::OTHER_ROBOTS;
 pub(crate) mod validation;
 
-use crate::derive::{build, signatures, Model, ModelGraph};
-use crate::elaborate::{elaborate, Expr};
+use crate::derive::{signatures, Lagrangian, Model, ModelGraph};
+use crate::elaborate::{elaborate, prepare, Expr};
 use crate::emit::{EntryProgram, ModelProgram};
 use crate::graph::ops::{dag_counts_where, tree_counts_where, OpCounts};
 use crate::graph::{Graph, Id};
@@ -152,23 +151,27 @@ fn evaluate_graph(
     Ok(g.eval(roots, &ins, &ps))
 }
 
-/// A model derived from its Lagrangian: one graph per entry point.
+/// A model derived from its Lagrangian: the Lagrangian's equations, and one
+/// graph per entry point.
 #[derive(Clone, Debug)]
 pub struct Derived {
     model: Model,
+    lagrangian: Lagrangian,
     entries: Vec<ModelGraph>,
 }
 
-/// Derives every entry point of `model` from its Lagrangian.
+/// Derives the Lagrangian's equations of `model` once, and every entry
+/// point from them.
 pub fn derive(model: Model) -> Result<Derived, PipelineError> {
+    let lagrangian = Lagrangian::derive(model);
     let entries = signatures()
         .iter()
-        .map(|s| build(model, s, None).map_err(|e| PipelineError::Derive(model, e)))
+        .map(|s| lagrangian.entry(s).map_err(|e| PipelineError::Derive(model, e)))
         .collect::<Result<Vec<_>, _>>()?;
     for e in entries.iter().filter(|e| e.signature.kind == Kind::Regressor) {
         check_linear(e).map_err(|m| PipelineError::Derive(model, format!("{}: {m}", e.signature.name)))?;
     }
-    Ok(Derived { model, entries })
+    Ok(Derived { model, lagrangian, entries })
 }
 
 /// [`derive()`], done once per process for each model and shared, as
@@ -304,29 +307,33 @@ impl Derived {
 
     /// Optimises every entry point, each validated against its derived graph
     /// on 64 or more consistent states of three robots.
+    ///
+    /// The joint and Cartesian forms start from the Lagrangian's equations
+    /// with the normal forms applied, once for all of them, before the
+    /// kinematics go in; each such entry point is held to its derived graph
+    /// before it is optimised.
     pub fn optimize(&self, opts: &Options) -> Result<Optimized, PipelineError> {
         let robots = validation::robots();
         let per_robot = 64usize.div_ceil(robots.len()) + 2;
+        let normal = opts
+            .normal_forms
+            .then(|| self.lagrangian.rewritten(&|g: &Graph, ids: &[Id]| crate::optimize::normal_forms(g, ids, opts)));
         let entries = self
             .entries
             .iter()
             .map(|derived| {
                 let fail = |err| PipelineError::Optimize(self.model, derived.signature.name.clone(), err);
                 let cases = validation::validation_cases(derived, &robots, per_robot, 0x5EED);
-                // The joint and Cartesian forms are derived again with the
-                // normal forms applied to the equations before the
-                // kinematics go in, and that graph is held to the derived one.
-                let e = if derived.signature.form == Form::Mixed || !opts.normal_forms {
-                    derived.clone()
-                } else {
-                    let rewrite = |g: &Graph, ids: &[Id]| crate::optimize::normal_forms(g, ids, opts);
-                    let e = build(self.model, &derived.signature, Some(&rewrite))
-                        .map_err(|m| PipelineError::Derive(self.model, m))?;
-                    let (a, b) = (self.roots(derived)?, self.roots(&e)?);
-                    let names: Vec<String> = derived.signature.outputs.iter().map(|o| o.id.to_string()).collect();
-                    crate::optimize::validate::validate((&derived.graph, &a), (&e.graph, &b), &names, &cases)
-                        .map_err(|m| fail(OptimizeError::Validation(m.output, m.case, m.original, m.optimized)))?;
-                    e
+                let e = match &normal {
+                    Some(normal) if derived.signature.form != Form::Mixed => {
+                        let e = normal.entry(&derived.signature).map_err(|m| PipelineError::Derive(self.model, m))?;
+                        let (a, b) = (self.roots(derived)?, self.roots(&e)?);
+                        let names: Vec<String> = derived.signature.outputs.iter().map(|o| o.id.to_string()).collect();
+                        crate::optimize::validate::validate((&derived.graph, &a), (&e.graph, &b), &names, &cases)
+                            .map_err(|m| fail(OptimizeError::Validation(m.output, m.case, m.original, m.optimized)))?;
+                        e
+                    }
+                    _ => derived.clone(),
                 };
                 let outputs = e.outputs().map_err(|m| PipelineError::Derive(self.model, m))?;
                 let hints = if e.signature.form == Form::Mixed { e.hints() } else { Vec::new() };
@@ -427,7 +434,7 @@ impl Optimized {
         }
         let parts: Vec<(&Graph, &[Id])> =
             self.entries.iter().zip(&programs).map(|(e, p)| (&e.graph, p.coefficients.as_slice())).collect();
-        let shared = prepare::shared(&parts, &self.options).map_err(err)?;
+        let shared = prepare::shared(&parts, &validation::robots(), &self.options).map_err(err)?;
         let mut entries = Vec::new();
         let mut tolerances: Vec<(Factor, Expr, bool)> = Vec::new();
         for ((e, mut program), slots) in self.entries.iter().zip(programs).zip(&shared.slots) {

@@ -7,18 +7,17 @@
 //! maps for the joint rates and accelerations.
 
 use crate::derive::arms::ARM_AXES;
-use crate::derive::{ModelGraph, PARAMS};
+use crate::derive::ModelGraph;
 use crate::optimize::Case;
 use crate::signature::GROUPS;
 use delta_runtime::params::Param;
 use delta_runtime::Params;
 
-/// The D3-1200 of docs/model.md section 2 in [`PARAMS`] order: the default robot
+/// The D3-1200 of docs/model.md section 2 in [`crate::signature::PARAMS`] order: the default robot
 /// for validation and for folded parameters.
 pub const D3_1200: Robot = Params::d3_1200().values();
 
-/// One parameter set: a value per entry of [`PARAMS`], in its order.
-pub type Robot = [f64; PARAMS.len()];
+pub use crate::elaborate::prepare::Robot;
 
 /// Two more valid parameter sets, so that validation sees every parameter
 /// matter: payload, rotor, gear, an off-centre passive mass and friction on

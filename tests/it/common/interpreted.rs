@@ -25,7 +25,7 @@ pub enum Stage {
 }
 
 enum Graphs {
-    Derived(Derived),
+    Derived(Arc<Derived>),
     Optimized(Arc<Optimized>),
 }
 
@@ -58,7 +58,7 @@ impl Interpreted {
     pub fn at_stage(model: Model, params: &Params, stage: Stage) -> Result<Self, String> {
         params.validate().map_err(|e| Error::from(e).to_string())?;
         let graphs = match stage {
-            Stage::Derived => Graphs::Derived((*pipeline::derived(model).map_err(|e| e.to_string())?).clone()),
+            Stage::Derived => Graphs::Derived(pipeline::derived(model).map_err(|e| e.to_string())?),
             Stage::Optimized => {
                 Graphs::Optimized(pipeline::optimized(model, &Options::default()).map_err(|e| e.to_string())?)
             }

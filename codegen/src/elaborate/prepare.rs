@@ -6,13 +6,15 @@
 //! business), so here the parameters are turned into inputs of a graph of
 //! their own, optimised and validated on parameter sets, and turned back.
 
-use super::validation;
-use crate::elaborate::{block, Block};
+use super::{block, Block};
 use crate::graph::ops::{dag_counts, OpCounts};
 use crate::graph::{Graph, Id, Node};
 use crate::optimize::{optimize, Case, Options};
 use crate::signature::{param_index, OutputId, PARAMS};
 use std::collections::HashMap;
+
+/// One parameter set: a value per entry of [`PARAMS`], in its order.
+pub type Robot = [f64; PARAMS.len()];
 
 /// The shared prepare step.
 pub struct Shared {
@@ -62,12 +64,13 @@ fn copy(src: &Graph, id: Id, dst: &mut Graph, leaves: Leaves, memo: &mut HashMap
     new
 }
 
-/// Parameter sets for validating the prepare step: the validation robots,
-/// and each of them with every parameter scaled by a fixed factor.
-fn cases(joint: &Graph) -> Result<Vec<Case>, String> {
+/// Parameter sets for validating the prepare step: the validation
+/// `robots` (each a value per entry of [`PARAMS`]), and each of them with
+/// every parameter scaled by a fixed factor.
+fn cases(joint: &Graph, robots: &[Robot]) -> Result<Vec<Case>, String> {
     let slots: Vec<usize> = joint.inputs().iter().map(|n| param_index(n)).collect::<Result<_, _>>()?;
     let mut sets = Vec::new();
-    for (r, robot) in validation::robots().into_iter().enumerate() {
+    for (r, &robot) in robots.iter().enumerate() {
         sets.push(robot);
         for (s, factor) in [0.9, 1.1, 1.3].into_iter().enumerate() {
             let mut p = robot;
@@ -81,8 +84,9 @@ fn cases(joint: &Graph) -> Result<Vec<Case>, String> {
     Ok(sets.into_iter().map(|p| Case { inputs: slots.iter().map(|&k| p[k]).collect(), params: Vec::new() }).collect())
 }
 
-/// The prepare step of `parts` (each a graph and its coefficients' nodes).
-pub fn shared(parts: &[(&Graph, &[Id])], opts: &Options) -> Result<Shared, String> {
+/// The prepare step of `parts` (each a graph and its coefficients' nodes),
+/// optimised with `opts` and validated on `robots` and variations of them.
+pub fn shared(parts: &[(&Graph, &[Id])], robots: &[Robot], opts: &Options) -> Result<Shared, String> {
     let mut joint = Graph::new();
     let mut roots: Vec<Id> = Vec::new();
     let mut root_of: Vec<Vec<Id>> = Vec::new();
@@ -101,7 +105,8 @@ pub fn shared(parts: &[(&Graph, &[Id])], opts: &Options) -> Result<Shared, Strin
         return Ok(Shared { block: Block::default(), counts: OpCounts::default(), slots, len: 0 });
     }
     let names: Vec<(OutputId, Id)> = roots.iter().enumerate().map(|(i, &r)| (OutputId::Coef(i as u32), r)).collect();
-    let optimized = optimize(&joint, &names, &[], &cases(&joint)?, opts).map_err(|e| format!("prepare: {e}"))?;
+    let optimized =
+        optimize(&joint, &names, &[], &cases(&joint, robots)?, opts).map_err(|e| format!("prepare: {e}"))?;
     // Back from inputs to parameters, in the order of PARAMS.
     let mut g = Graph::new();
     for p in PARAMS {
