@@ -172,12 +172,6 @@ fn folded_and_real_builds_parse_and_agree() {
     ];
     for (name, files, tol) in variants {
         let files: Vec<(String, String)> = files.into_iter().map(|f| (f.path, f.text)).collect();
-        // For .ci/parse_st, which runs blark on them.
-        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("st-variants").join(name);
-        std::fs::create_dir_all(&dir).unwrap();
-        for (file, text) in &files {
-            std::fs::write(dir.join(file), text).unwrap();
-        }
         for model in Model::ALL {
             let prog = program(&files, model);
             let (status, k) = prepare(&prog, model, &p);

@@ -2,8 +2,8 @@
 //! expectations: the Rust of all three models that `delta-generated`
 //! compiles (`generated/rust`, with the math library's trigonometry too), the
 //! C and the Structured Text for the D3-1200 (`generated/c`, `generated/st`,
-//! the exports users copy), a float build with folded
-//! parameters, and the text of `delta ops`. `DELTA_BLESS=1 cargo test --test
+//! the exports users copy), the float builds of the C, the REAL and folded
+//! builds of M_s's Structured Text, and the text of `delta ops`. `DELTA_BLESS=1 cargo test --test
 //! it golden` rewrites them after an intended change.
 
 use crate::common::golden::check_all;
@@ -53,6 +53,20 @@ fn folded_float_c_matches_its_golden_files() {
     let (_, files) =
         Builder::all().params(Params::d3_1200().fields()).fold_params(true).float(Float::F32).c_files().unwrap();
     check_all(&under("tests/golden/c-f32-folded", files));
+}
+
+/// The REAL build of the Structured Text (its common file and M_s) and the
+/// folded LREAL build of M_s, which `.ci/parse_st` runs blark on: checked in,
+/// so that CI parses them from its start, beside the builds.
+#[test]
+fn structured_text_variants_match_their_golden_files() {
+    let only = |files: Vec<File>, names: &[&str]| -> Vec<File> {
+        files.into_iter().filter(|f| names.contains(&f.path.as_str())).collect()
+    };
+    let (_, f32) = Builder::all().float(Float::F32).st_files().unwrap();
+    check_all(&under("tests/golden/st-f32", only(f32, &["delta_common.st", "delta_s.st"])));
+    let (_, folded) = Builder::all().params(Params::d3_1200().fields()).fold_params(true).st_files().unwrap();
+    check_all(&under("tests/golden/st-folded", only(folded, &["delta_s.st"])));
 }
 
 #[test]
