@@ -106,28 +106,37 @@ pub fn inverse_kinematics<T: Real>(p: &Params, x: [T; 3]) -> Result<[T; 3], Erro
         return Err(Error::InvalidInput);
     }
     let (r, l1, l2) = (T::from_f64(p.r()), T::from_f64(p.l1), T::from_f64(p.l2));
-    let two = T::from_f64(2.0);
-    let z = x[2];
     let mut th = [T::zero(); 3];
     for (i, th_i) in th.iter_mut().enumerate() {
-        let (ca, sa) = (T::from_f64(ARM_COS[i]), T::from_f64(ARM_SIN[i]));
-        let a = x[0] * ca + x[1] * sa - r;
-        let y = x[1] * ca - x[0] * sa;
-        let k = (a * a + y * y + z * z + l1 * l1 - l2 * l2) / (two * l1);
-        let r2 = a * a + z * z;
-        let disc = r2 - k * k;
-        // A pose on the workspace boundary is reachable (and singular); allow
-        // the rounding of `disc` there instead of calling it unreachable.
-        if !(disc >= -(singular_tol::<T>() * r2)) || !(r2 > T::zero()) {
-            return Err(Error::Unreachable { arm: Some(i as u8 + 1) });
-        }
-        let dd = if disc > T::zero() { disc.sqrt() } else { T::zero() };
-        let dd = if z >= T::zero() { dd } else { -dd };
-        let c = (k * a + dd * z) / r2;
-        let s = (dd * a - k * z) / r2;
-        *th_i = s.atan2(c);
+        let axis = (T::from_f64(ARM_COS[i]), T::from_f64(ARM_SIN[i]));
+        *th_i = arm_angle(axis, r, l1, l2, x).ok_or(Error::Unreachable { arm: Some(i as u8 + 1) })?;
     }
     Ok(th)
+}
+
+/// One arm's inverse kinematics, as [`inverse_kinematics`] derives it: the
+/// angle of the arm at azimuth `axis = (cos alpha, sin alpha)`, with shrunk
+/// radius `r` and links `l1` and `l2`, that reaches `x`, on the elbow-out
+/// branch; `None` where it cannot.
+pub(crate) fn arm_angle<T: Real>(axis: (T, T), r: T, l1: T, l2: T, x: [T; 3]) -> Option<T> {
+    let (ca, sa) = axis;
+    let two = T::from_f64(2.0);
+    let z = x[2];
+    let a = x[0] * ca + x[1] * sa - r;
+    let y = x[1] * ca - x[0] * sa;
+    let k = (a * a + y * y + z * z + l1 * l1 - l2 * l2) / (two * l1);
+    let r2 = a * a + z * z;
+    let disc = r2 - k * k;
+    // A pose on the workspace boundary is reachable (and singular); allow
+    // the rounding of `disc` there instead of calling it unreachable.
+    if !(disc >= -(singular_tol::<T>() * r2)) || !(r2 > T::zero()) {
+        return None;
+    }
+    let dd = if disc > T::zero() { disc.sqrt() } else { T::zero() };
+    let dd = if z >= T::zero() { dd } else { -dd };
+    let c = (k * a + dd * z) / r2;
+    let s = (dd * a - k * z) / r2;
+    Some(s.atan2(c))
 }
 
 /// Forward kinematics: the platform position for joint angles `th`, on the

@@ -40,6 +40,7 @@ pub mod kinematics;
 pub mod params;
 #[cfg(feature = "serde")]
 pub mod params_file;
+pub mod per_arm;
 pub mod real;
 pub mod regressor;
 #[cfg(feature = "std")]
