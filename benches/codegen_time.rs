@@ -1,6 +1,7 @@
-//! How long the generator takes to derive each model (Lagrangian, gradient,
-//! time derivatives, constraint Jacobian, the 3x3 solve), for both entry
-//! points (with and without the external force).
+//! How long the generator takes to derive each model: the Lagrangian's
+//! Euler-Lagrange terms and constraint Jacobian once, then every entry point
+//! from them (each state form's kinematics, the constrained solve, forward
+//! dynamics, the mass matrix, the energies, the regressors).
 //!
 //! `cargo bench --bench codegen_time`
 

@@ -1,5 +1,7 @@
-//! How long the optimiser takes per model (normal forms, saturation,
-//! extraction, validation), from the derived graphs of both entry points.
+//! How long the optimiser takes per model, from the derived graphs of every
+//! entry point: the normal forms (applied once to the Lagrangian's
+//! equations, from which the joint and Cartesian forms are built again),
+//! saturation, extraction and validation.
 //!
 //! `cargo bench --bench optimize_time`
 

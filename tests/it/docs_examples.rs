@@ -22,9 +22,13 @@ fn the_rust_page_example_is_the_fresh_crate_ci_builds() {
         assert_eq!(shown, built, "docs/rust.md's {marker} differs from tests/fresh_crate/{file}");
     }
     let manifest = std::fs::read_to_string(root.join("tests/fresh_crate/Cargo.toml.in")).unwrap();
-    for line in ["[build-dependencies]", "[profile.dev.build-override]", "opt-level = 3"] {
+    // The profile: the generator and its e-graph optimised, the other
+    // build dependencies not.
+    let profile = "[profile.dev.package.delta-codegen]\nopt-level = 3\n\n[profile.dev.package.egg]\nopt-level = 3\n";
+    for line in ["[build-dependencies]", profile] {
         assert!(readme.contains(line) && manifest.contains(line), "{line} must be in both manifests");
     }
+    assert!(!manifest.contains("build-override"), "the fresh crate optimises every build dependency");
 }
 
 /// The C page's initialiser of `delta_params` and its `prepare` call
