@@ -1,7 +1,8 @@
 //! The generator's stages as one public face: derive, optimise, elaborate.
 //!
 //! ```text
-//! Model --derive--> Derived (one graph per entry point, as the Lagrangian gives it)
+//! Model --derive--> Derived (the Lagrangian's equations, derived once, and
+//!                   one graph per entry point built from them)
 //!       --optimize-> Optimized (normal forms, e-graph, extraction, validated)
 //!       --elaborate> ModelProgram (straight-line statements, one shared prepare step)
 //! ```
