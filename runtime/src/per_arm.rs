@@ -157,12 +157,15 @@ impl Geometry {
 
     /// The symmetric drawing of `p` (docs/model.md section 1): azimuths 0,
     /// 120 and 240 degrees with section 1's exact cosines and sines, every
-    /// arm with `p`'s radii and lengths, no offsets. `p` is assumed valid
-    /// ([`Params::validate`]).
-    pub fn symmetric(p: &Params) -> Geometry {
+    /// arm with `p`'s radii and lengths, no offsets. Its arms are held to
+    /// the same rules as [`Geometry::new`]'s.
+    pub fn symmetric(p: &Params) -> Result<Geometry, GeometryError> {
         let arm = |i: usize| Arm { alpha: TAU * i as f64 / 3.0, r_f: p.r_f, r_e: p.r_e, l1: p.l1, l2: p.l2, th0: 0.0 };
         let arms = [0, 1, 2].map(arm);
-        Geometry { arms, axes: [0, 1, 2].map(|i| (ARM_COS[i], ARM_SIN[i])) }
+        for (k, a) in arms.iter().enumerate() {
+            check_arm(k as u8 + 1, a)?;
+        }
+        Ok(Geometry { arms, axes: [0, 1, 2].map(|i| (ARM_COS[i], ARM_SIN[i])) })
     }
 
     /// The arms.
@@ -182,9 +185,13 @@ impl Geometry {
 
     /// Arm `i`'s (0-based) shrunk elbow `j'_i` at model angle `th`.
     pub fn elbow<T: Real>(&self, i: usize, th: T) -> V3<T> {
+        self.elbow_at(i, th.cos(), th.sin())
+    }
+
+    /// [`Geometry::elbow`] from the angle's cosine `c` and sine `s`.
+    fn elbow_at<T: Real>(&self, i: usize, c: T, s: T) -> V3<T> {
         let (a, (ca, sa)) = (&self.arms[i], self.axes[i]);
         let l1 = T::from_f64(a.l1);
-        let (c, s) = (th.cos(), th.sin());
         let rho = T::from_f64(a.r_f - a.r_e) + l1 * c;
         V3::new(rho * T::from_f64(ca), rho * T::from_f64(sa), -(l1 * s))
     }
@@ -205,7 +212,7 @@ impl Geometry {
         let (c, s) = (th.cos(), th.sin());
         let w = V3::new(-(s * ca), -(s * sa), -c);
         let wp = V3::new(-(c * ca), -(c * sa), s);
-        (x - self.elbow(i, th), w, wp)
+        (x - self.elbow_at(i, c, s), w, wp)
     }
 
     /// Joint space to the mixed form: forward kinematics, then the platform
@@ -398,7 +405,7 @@ mod tests {
     #[test]
     fn the_symmetric_geometry_gives_the_kinematics_of_section_1() {
         let p = Params::d3_1200();
-        let g = Geometry::symmetric(&p);
+        let g = Geometry::symmetric(&p).unwrap();
         for x in poses() {
             let (th, same) = (g.inverse_kinematics(x), inverse_kinematics(&p, x));
             assert_eq!(th, same, "{x:?}");
@@ -431,7 +438,7 @@ mod tests {
     #[test]
     fn the_rate_maps_agree_with_the_symmetric_ones_and_invert_each_other() {
         let p = Params::d3_1200();
-        let sym = Geometry::symmetric(&p);
+        let sym = Geometry::symmetric(&p).unwrap();
         let g = calibrated();
         let mut compared = 0;
         for (k, x) in poses().enumerate().filter(|(k, _)| k % 7 == 0) {
@@ -491,6 +498,8 @@ mod tests {
             Geometry::new(arms).unwrap_err().to_string()
         };
         assert_eq!(with(1, &|a| a.l2 = f64::NAN), "arm 2: l2 must be a finite number");
+        let bad = Params { r_e: 0.3, ..Params::d3_1200() };
+        assert_eq!(Geometry::symmetric(&bad).unwrap_err().to_string(), "arm 1: r_e must be smaller than r_f");
         assert_eq!(with(0, &|a| a.l1 = 0.0), "arm 1: l1 must lie within 1e-6 and 1e6 m");
         assert_eq!(with(2, &|a| a.r_e = a.r_f), "arm 3: r_e must be smaller than r_f");
         assert_eq!(
